@@ -281,3 +281,65 @@ fn bad_bounds_and_objectives_are_rejected() {
     )
     .is_err());
 }
+
+/// With the `appendage_drag` objective the areas get a price: the Pareto set spreads over the
+/// area box instead of sitting at the upper bounds (the heave/pitch-only optimum), and its
+/// least-drag end has smaller foils and tabs than its least-pitch end. The drag itself is the
+/// `design::drag` model of the same surfaces (0 for the naked hull).
+#[test]
+fn appendage_drag_puts_a_price_on_area() {
+    let ev =
+        FrequencyDomainEvaluator::new(model_wpc_database(0.4), regular(), Limits::default(), None)
+            .unwrap();
+    let p = RideControlProblem::new(
+        ev,
+        vec![Objective::Heave, Objective::Pitch, Objective::AppendageDrag],
+        DesignBounds::default(),
+        gains(),
+        false,
+    )
+    .unwrap();
+    let (naked, _) = p.evaluate_design(&Design::naked()).unwrap();
+    assert!(
+        naked.appendage_drag_n.abs() < f64::MIN_POSITIVE,
+        "naked drag {}",
+        naked.appendage_drag_n
+    );
+    let r = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap()
+        .install(|| {
+            Nsga2::new(&p, Nsga2Config::new(24, 15, 5))
+                .unwrap()
+                .run(&mut NullObserver)
+                .unwrap()
+        });
+    let idx = pareto_set(&r.archive);
+    let recs: Vec<_> = idx.iter().map(|&i| &r.archive[i]).collect();
+    let area = |x: &[f64]| x[1] + x[2];
+    let (lo, hi) = recs.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), rec| {
+        (lo.min(area(&rec.x)), hi.max(area(&rec.x)))
+    });
+    let box_max = 2.0 * DesignBounds::default().at_m2.1;
+    assert!(lo < 0.5 * box_max, "least total area on the front {lo} m²");
+    assert!(
+        hi > lo + 0.25 * box_max,
+        "the front spans {lo}..{hi} m² only"
+    );
+    let least_drag = recs
+        .iter()
+        .min_by(|a, b| a.f[2].total_cmp(&b.f[2]))
+        .unwrap();
+    let least_pitch = recs
+        .iter()
+        .min_by(|a, b| a.f[1].total_cmp(&b.f[1]))
+        .unwrap();
+    assert!(area(&least_drag.x) < area(&least_pitch.x));
+    assert!(least_drag.f[1] > least_pitch.f[1]);
+    for rec in &recs {
+        let (resp, e) = p.evaluate_design(&p.design(&rec.x)).unwrap();
+        assert_eq!(e.objectives[2].to_bits(), resp.appendage_drag_n.to_bits());
+        assert!(resp.appendage_drag_n > 0.0);
+    }
+}

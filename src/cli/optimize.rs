@@ -125,13 +125,10 @@ pub(super) fn problem(
             100.0 * ev.variance_covered
         );
     }
-    Ok(RideControlProblem::new(
-        ev,
-        s.objectives()?,
-        bounds,
-        s.controller,
-        co_design,
-    )?)
+    Ok(
+        RideControlProblem::new(ev, s.objectives()?, bounds, s.controller, co_design)?
+            .with_drag_model(s.drag.unwrap_or_default()),
+    )
 }
 
 /// The design problem with the `--evaluator` choice (`time-domain`, `frequency-domain`; default:
@@ -173,13 +170,10 @@ pub(super) fn problem_for(
             FrequencyDomainEvaluator::new(setup.db.clone(), s.sea.clone(), s.limits, s.tab_x_m)?;
         AnyEvaluator::FrequencyDomain(Box::new(e))
     };
-    Ok(RideControlProblem::new(
-        ev,
-        s.objectives()?,
-        bounds,
-        s.controller,
-        co_design,
-    )?)
+    Ok(
+        RideControlProblem::new(ev, s.objectives()?, bounds, s.controller, co_design)?
+            .with_drag_model(s.drag.unwrap_or_default()),
+    )
 }
 
 /// The scenario JSON with design `d` everywhere: `design.selected` and `design.controller`

@@ -1,6 +1,7 @@
 //! The `design` section of a scenario file: the sea the designs are judged in, objectives,
 //! bounds, limits, the controller and (after tuning or optimisation) the selected design.
 
+use super::drag::DragModel;
 use super::problem::{ControllerGains, Design, DesignBounds, Limits, Objective, SeaSpec};
 use crate::error::InvalidInput;
 use serde::{Deserialize, Serialize};
@@ -34,6 +35,10 @@ pub struct DesignSection {
     /// O'Hanlon-McCauley, whose `msi` objective is defined for 2 h only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exposure_s: Option<f64>,
+    /// Parameters of the appendage-drag estimate (the `appendage_drag` objective; default
+    /// seawater at 15 °C and 12 %-thick sections, [`DragModel`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag: Option<DragModel>,
     /// The selected design (written by `optimize` and `tune`; used by `tune`, `compare`,
     /// `stability`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -64,6 +69,9 @@ impl DesignSection {
         }
         if let Some(d) = &self.selected {
             d.validate("design.selected", bow_x_m)?;
+        }
+        if let Some(d) = &self.drag {
+            d.validate()?;
         }
         if self.exposure_s.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
             return Err(InvalidInput::new(

@@ -12,6 +12,8 @@
 //!   frequency-domain evaluator); [`tune`](mod@tune): Nelder-Mead tuning of the gains of a fixed design;
 //!   [`config`]: the scenario's `design` section; [`time_domain`]: the evaluator that
 //!   simulates each design with the closed loop of `ridecontrol run`;
+//! - [`drag`]: the appendage drag of a design's foils and tabs (the `appendage_drag`
+//!   objective, the price of size);
 //! - [`synthetic`]: a plausible synthetic model-scale wave-piercing catamaran database for
 //!   tests and examples (not a strip-theory result).
 //!
@@ -21,6 +23,7 @@
 //!    *Journal of Hydrodynamics* 32 (2020).
 
 pub mod config;
+pub mod drag;
 pub mod problem;
 pub mod report;
 pub mod stability;
@@ -30,6 +33,7 @@ pub mod time_domain;
 pub mod tune;
 
 pub use config::DesignSection;
+pub use drag::DragModel;
 pub use problem::{
     surfaces, ControllerGains, Design, DesignBounds, DesignError, FrequencyDomainEvaluator, Limits,
     MotionEvaluator, Objective, Response, RideControlProblem, SeaSpec, GAIN_NAMES,

@@ -78,11 +78,21 @@
 //! or size objective, gains scaled as `1/A` (the same commanded force per unit of motion, so
 //! that the angles grow as the foil shrinks), or a larger design wave for the angle limits.
 //!
+//! The `appendage_drag` objective ([`crate::design::drag`]: friction, form and tab-deflection
+//! drag at the design speed) is such a price. Case 1 with objectives heave, pitch and
+//! appendage drag (FD evaluator, pop 50 × 200 generations, seed 1): the Pareto set spans the
+//! whole area box (A_T and A_F 0.01-0.08 m², drag 3.0-21.7 N, pitch RAO 0.20-0.54) with
+//! l_T 1.93-2.0 m, and the recommended design (closest to the utopia point) is l_T 2.0 m,
+//! A_T 0.033 m², A_F 0.033 m²: areas of the paper's order (A_T 0.0364-0.0454, A_F
+//! 0.0211-0.0254 m²), l_T still at its bound because nothing in the problem costs distance
+//! from the LCG.
+//!
 //! ## References
 //!
 //! 1. Q. Zhu, Y. Ma, "A design of T-foil and trim tab for fast catamaran based on NSGA-II",
 //!    *Journal of Hydrodynamics* 32 (2020).
 
+use crate::design::drag::DragModel;
 use crate::design::stability::{analyse, FeedbackGains, FreezeFrequency, LiftingSurface};
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
@@ -318,10 +328,14 @@ pub enum Objective {
     /// Motion-sickness incidence at the bow by ISO 2631-1 (Wf-weighted dose over the
     /// `design.exposure_s`, default 2 h) \[%\] (the time-domain `msi_iso_bow_percent`).
     MsiIso,
+    /// Appendage drag of the foils and tabs at the design speed \[N\] (friction, form and
+    /// tab-deflection drag, [`crate::design::drag`]): the price of size.
+    AppendageDrag,
 }
 
 impl Objective {
-    /// Parse an objective name: `heave`, `pitch`, `bow_acceleration`, `msi`, `msi_iso`.
+    /// Parse an objective name: `heave`, `pitch`, `bow_acceleration`, `msi`, `msi_iso`,
+    /// `appendage_drag`.
     pub fn parse(name: &str) -> Result<Self, InvalidInput> {
         match name {
             "heave" | "heave_rms" | "heave_rao" => Ok(Self::Heave),
@@ -329,10 +343,11 @@ impl Objective {
             "bow_acceleration" | "bow_acc" => Ok(Self::BowAcceleration),
             "msi" | "msi_bow" | "msi_ohanlon_mccauley" => Ok(Self::Msi),
             "msi_iso" | "msi_iso_bow" => Ok(Self::MsiIso),
+            "appendage_drag" => Ok(Self::AppendageDrag),
             other => Err(InvalidInput::new(
                 "design.objectives",
                 format!("\"{other}\""),
-                "one of \"heave\", \"pitch\", \"bow_acceleration\", \"msi\", \"msi_iso\"",
+                "one of \"heave\", \"pitch\", \"bow_acceleration\", \"msi\", \"msi_iso\", \"appendage_drag\"",
             )),
         }
     }
@@ -345,6 +360,7 @@ impl Objective {
             Self::BowAcceleration => "bow_acceleration",
             Self::Msi => "msi",
             Self::MsiIso => "msi_iso",
+            Self::AppendageDrag => "appendage_drag",
         }
     }
 }
@@ -369,6 +385,11 @@ pub struct Response {
     /// ISO 2631-1 MSI at the bow over the exposure time \[%\].
     #[serde(default)]
     pub msi_iso_percent: f64,
+    /// Appendage drag of the design's foils and tabs at the design speed \[N\]
+    /// ([`crate::design::drag`]; filled by [`RideControlProblem::evaluate_design`], not by
+    /// the evaluators).
+    #[serde(default)]
+    pub appendage_drag_n: f64,
 }
 
 impl Response {
@@ -380,6 +401,7 @@ impl Response {
             Objective::BowAcceleration => self.bow_acceleration,
             Objective::Msi => self.msi_percent,
             Objective::MsiIso => self.msi_iso_percent,
+            Objective::AppendageDrag => self.appendage_drag_n,
         }
     }
 }
@@ -742,6 +764,7 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             tab_peak_deg: (peak * amp * df2.sqrt()).to_degrees(),
             msi_percent: msi,
             msi_iso_percent: msi_iso(aw_rms * self.exposure_s.sqrt()),
+            ..Response::default()
         })
     }
 }
@@ -826,6 +849,7 @@ pub struct RideControlProblem<E: MotionEvaluator> {
     /// Names of the Routh-Hurwitz conditions.
     rh_names: Vec<String>,
     id_extra: String,
+    drag: DragModel,
 }
 
 impl<E: MotionEvaluator> RideControlProblem<E> {
@@ -869,7 +893,19 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
             rh_scale,
             rh_names,
             id_extra,
+            drag: DragModel::default(),
         })
+    }
+
+    /// Use `drag` for the `appendage_drag` objective and [`Response::appendage_drag_n`]
+    /// (default [`DragModel::default`]); a non-default model is part of the problem's id
+    /// (checkpoints).
+    pub fn with_drag_model(mut self, drag: DragModel) -> Self {
+        if drag != DragModel::default() {
+            self.id_extra.push_str(&format!(";drag={drag:?}"));
+        }
+        self.drag = drag;
+        self
     }
 
     /// The evaluator.
@@ -923,9 +959,16 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
 
     /// Objectives and constraints of a design (also the naked hull or any fixed design).
     pub fn evaluate_design(&self, d: &Design) -> Result<(Response, Evaluation), DesignError> {
-        let r = self.evaluator.response(d)?;
+        let mut r = self.evaluator.response(d)?;
         let db = self.evaluator.database();
         let surf = surfaces(d, self.evaluator.tab_x_m())?;
+        let lim = self.evaluator.limits();
+        r.appendage_drag_n = self.drag.appendage_drag_n(
+            &surf,
+            db.rho_kg_m3,
+            db.speed_mps,
+            lim.tab_bias_deg.to_radians(),
+        );
         let report = analyse(db, &surf, FreezeFrequency::default())
             .map_err(|e| DesignError::Stability(e.to_string()))?;
         let mut g: Vec<f64> = report
@@ -935,7 +978,6 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
             .map(|(c, s)| -c.value / s)
             .collect();
         g.resize(self.rh_scale.len(), 1.0);
-        let lim = self.evaluator.limits();
         g.push(r.tfoil_peak_deg / lim.tfoil_max_deg - 1.0);
         g.push(r.tab_peak_deg / lim.tab_bias_deg.min(lim.tab_max_deg - lim.tab_bias_deg) - 1.0);
         let f = self.objectives.iter().map(|&o| r.objective(o)).collect();

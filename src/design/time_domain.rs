@@ -373,6 +373,7 @@ impl MotionEvaluator for TimeDomainEvaluator {
             tab_peak_deg: r.tab_peak_deviation_deg,
             msi_percent: r.metrics.msi_bow_percent,
             msi_iso_percent: r.metrics.msi_iso_bow_percent,
+            ..Response::default()
         })
     }
 

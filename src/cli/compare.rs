@@ -2,7 +2,8 @@
 //! layout — naked hull, the baseline RCS (the Fig. 10 reference layout l_T = 1 m,
 //! A_T = A_F = 0.02 m² with its gains tuned), and each given design (gains tuned too unless
 //! `--no-tune`; without `--design`, the scenario's `design.selected` as it is) — with each
-//! objective and its reduction relative to the naked hull in percent.
+//! objective and its reduction relative to the naked hull in percent, and the appendage drag
+//! of each design ([`ridecontrol::design::drag`]).
 
 use super::optimize::{load, problem};
 use super::tune::reference_design;
@@ -36,7 +37,12 @@ struct Row {
     case: String,
     design: Design,
     objectives: Vec<f64>,
-    reduction_percent: Vec<f64>,
+    /// Per objective, `100 (1 − f / f_naked)`; `null` where the naked hull's value is 0
+    /// (the appendage drag).
+    reduction_percent: Vec<Option<f64>>,
+    /// Appendage drag of the design's foils and tabs \[N\] (whether or not it is an
+    /// objective).
+    appendage_drag_n: f64,
     max_constraint: f64,
     feasible: bool,
 }
@@ -107,7 +113,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
     let mut rows = Vec::new();
     let mut naked_f: Vec<f64> = Vec::new();
     for (name, d) in cases {
-        let (_, e) = p.evaluate_design(&d).map_err(Failure::runtime)?;
+        let (resp, e) = p.evaluate_design(&d).map_err(Failure::runtime)?;
         if naked_f.is_empty() {
             naked_f = e.objectives.clone();
         }
@@ -115,7 +121,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
             .objectives
             .iter()
             .zip(&naked_f)
-            .map(|(f, n)| 100.0 * (1.0 - f / n))
+            .map(|(f, n)| (n.abs() > 0.0).then(|| 100.0 * (1.0 - f / n)))
             .collect();
         let g = if d.at_m2 == 0.0 && d.af_m2 == 0.0 {
             // The angle constraints are void without surfaces.
@@ -134,6 +140,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
             design: d,
             objectives: e.objectives,
             reduction_percent: red,
+            appendage_drag_n: resp.appendage_drag_n,
             max_constraint: g,
             feasible: g <= 0.0,
         });
@@ -171,16 +178,23 @@ pub fn run(args: CompareArgs) -> CmdResult {
     for o in &objs {
         head.push_str(&format!(" {:>12} {:>7}", o, "red. %"));
     }
-    println!("{head}  feasible");
+    println!("{head} {:>8}  feasible", "drag N");
     for r in &t.rows {
         let mut line = format!(
             "{:<34} {:>7.3} {:>7.4} {:>7.4}",
             r.case, r.design.l_t_m, r.design.at_m2, r.design.af_m2
         );
         for (f, red) in r.objectives.iter().zip(&r.reduction_percent) {
-            line.push_str(&format!(" {:>12.5} {:>7.1}", f, red));
+            match red {
+                Some(red) => line.push_str(&format!(" {:>12.5} {:>7.1}", f, red)),
+                None => line.push_str(&format!(" {:>12.5} {:>7}", f, "—")),
+            }
         }
-        println!("{line}  {}", if r.feasible { "yes" } else { "NO" });
+        println!(
+            "{line} {:>8.3}  {}",
+            r.appendage_drag_n,
+            if r.feasible { "yes" } else { "NO" }
+        );
     }
     Ok(())
 }

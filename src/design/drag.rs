@@ -121,7 +121,7 @@ impl DragModel {
         surfaces
             .iter()
             .map(|s| self.surface_drag_n(s, rho_kg_m3, speed_mps, tab_bias_rad))
-            .sum()
+            .fold(0.0, |a, d| a + d) // (`sum` of nothing is −0.0)
     }
 }
 

@@ -26,7 +26,7 @@ fn scenario() -> Scenario {
         panels_per_side: Some(16),
         frequencies: Some(60),
         radiation_frequencies: Some(24),
-        interaction: Some(true),
+        interaction: Some(true.into()),
         ..HydroSpec::default()
     });
     let hull: HullFile = serde_json::from_str(

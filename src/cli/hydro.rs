@@ -50,6 +50,23 @@ pub fn load_scenario(path: &Path) -> Result<Scenario> {
     })
 }
 
+/// "on", "off", or the `auto` decision with its round-trip number.
+fn interaction_label(scenario: &Scenario) -> String {
+    let on = if scenario.hydro.interaction {
+        "on"
+    } else {
+        "off"
+    };
+    match &scenario.hydro.interaction_criterion {
+        Some(c) => format!(
+            "{on} (auto: {:.2} gap round trips in L/U, coupled from {})",
+            c.round_trips,
+            ridecontrol::hydro::MIN_GAP_ROUND_TRIPS
+        ),
+        None => on.to_string(),
+    }
+}
+
 /// Build the database of a validated scenario with the Frank section solver.
 pub fn compute(scenario: &Scenario) -> Result<HydroDatabase, Failure> {
     ridecontrol::hydro::database(scenario).map_err(Failure::runtime)
@@ -95,7 +112,7 @@ pub fn run(args: HydroArgs) -> CmdResult {
         "  {} stations x {} panels/side, interaction {}, {} wave frequencies {:.3}..{:.3} rad/s, {} zero-speed radiation frequencies",
         scenario.hydro.stations,
         scenario.hydro.panels_per_side,
-        if scenario.hydro.interaction { "on" } else { "off" },
+        interaction_label(&scenario),
         db.len(),
         db.omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min),
         db.omega_rad_s.iter().copied().fold(0.0, f64::max),

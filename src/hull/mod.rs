@@ -225,6 +225,11 @@ impl Hull {
         self.demihull.draught_m()
     }
 
+    /// Largest demihull waterline beam B_wl \[m\] (sampled at 201 stations).
+    pub fn max_waterline_beam_m(&self) -> f64 {
+        2.0 * self.max_half_beam_m()
+    }
+
     fn max_half_beam_m(&self) -> f64 {
         let l = self.length_m();
         (0..=200)

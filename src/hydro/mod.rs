@@ -11,7 +11,9 @@
 //! - [`stf`]: STF coefficients (table and operator form) and excitation;
 //! - [`section`]: the section-solver interface and the Froude-Krylov section force;
 //! - [`database`] (Frank sections) / [`build_database`] (any [`SectionModel`]): scenario →
-//!   database; [`raos`]: database → heave/pitch RAOs.
+//!   database; [`raos`]: database → heave/pitch RAOs;
+//! - [`interaction`]: whether the 2-D twin-hull interaction is realised at forward speed
+//!   (the scenario's `"interaction": "auto"`).
 //!
 //! $$ \sum_k \left[-\omega_e^2 (M_{jk} + A_{jk}) + i\omega_e B_{jk} + C_{jk}\right]\eta_k = F_j $$
 //!
@@ -23,6 +25,7 @@
 mod build;
 mod database;
 mod frank;
+pub mod interaction;
 pub mod rao;
 pub mod section;
 pub mod stf;
@@ -30,6 +33,7 @@ pub mod stf;
 pub use build::{build_database, build_database_at, radiation_grid, HydroError, TAIL_DECAY};
 pub use database::{HydroDatabase, StripIntegrals, CONVENTIONS, DATABASE_FORMAT_VERSION};
 pub use frank::FrankSections;
+pub use interaction::{interaction_criterion, InteractionCriterion, MIN_GAP_ROUND_TRIPS};
 pub use rao::{motion, omega_from_encounter, raos, RaoPoint};
 
 /// The database of `scenario` at its own wave frequencies, with the production section solver

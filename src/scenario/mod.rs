@@ -11,7 +11,7 @@
 //!   "speed": { "froude": 0.4 },
 //!   "heading_deg": 180.0,
 //!   "water": { "rho_kg_m3": 1000.0 },
-//!   "hydro": { "stations": 41, "panels_per_side": 16, "frequencies": 40, "interaction": true } }
+//!   "hydro": { "stations": 41, "panels_per_side": 16, "frequencies": 40, "interaction": "auto" } }
 //! ```
 //!
 //! - `vessel`: exactly one of `hull_file` (path **relative to the scenario file**) or `hull`
@@ -162,9 +162,38 @@ pub struct HydroSpec {
     /// (default 48).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radiation_frequencies: Option<usize>,
-    /// Solve twin sections together (true, default) or as 2 × demihull (false).
+    /// Twin-hull interaction in the 2-D sections: `true` (default when absent: both
+    /// demihulls in one section problem), `false` (2 × demihull) or `"auto"` (coupled only
+    /// when the gap standing wave is realised within the passage time L/U, see
+    /// [`crate::hydro::interaction`]; 2 × demihull at the WPC's speeds). Ignored for a
+    /// monohull.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub interaction: Option<bool>,
+    pub interaction: Option<InteractionSpec>,
+}
+
+/// The `hydro.interaction` setting: a fixed choice or the speed criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum InteractionSpec {
+    /// `true`: coupled twin sections; `false`: 2 × demihull.
+    Fixed(bool),
+    /// `"auto"`: decided by [`crate::hydro::interaction_criterion`].
+    Mode(InteractionMode),
+}
+
+/// Named modes of [`InteractionSpec`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InteractionMode {
+    /// Coupled twin sections when at least [`crate::hydro::MIN_GAP_ROUND_TRIPS`] round trips
+    /// of the gap fit in the passage time, else 2 × demihull.
+    Auto,
+}
+
+impl From<bool> for InteractionSpec {
+    fn from(b: bool) -> Self {
+        InteractionSpec::Fixed(b)
+    }
 }
 
 /// Validated strip-theory settings.
@@ -178,8 +207,10 @@ pub struct HydroSettings {
     pub omegas_rad_s: Vec<f64>,
     /// Number of extra zero-speed radiation frequencies (tails of the grid).
     pub radiation_frequencies: usize,
-    /// Hull interaction in the twin sections.
+    /// Hull interaction in the twin sections (resolved: `"auto"` already decided).
     pub interaction: bool,
+    /// The criterion's numbers when `"auto"` decided it (twin hull only).
+    pub interaction_criterion: Option<crate::hydro::InteractionCriterion>,
 }
 
 /// Validated vessel: hull, mass properties and hydrostatics.
@@ -360,7 +391,19 @@ impl Scenario {
             in_range("heading_deg", file.heading_deg, -360.0, 360.0).map_err(SC)?,
         );
 
-        let hydro = validate_hydro(file.hydro.as_ref(), l, g).map_err(SC)?;
+        let mut hydro = validate_hydro(file.hydro.as_ref(), l, g).map_err(SC)?;
+        let spec = file.hydro.as_ref().and_then(|h| h.interaction);
+        if spec == Some(InteractionSpec::Mode(InteractionMode::Auto)) {
+            let crit = crate::hydro::interaction_criterion(
+                l,
+                hull.spacing_m,
+                hull.max_waterline_beam_m(),
+                speed,
+                g,
+            );
+            hydro.interaction = crit.is_none_or(|c| c.realised);
+            hydro.interaction_criterion = crit;
+        }
         if let Some(d) = &file.design {
             d.validate(-lcg, l - lcg).map_err(SC)?;
         }
@@ -452,7 +495,13 @@ fn validate_hydro(h: Option<&HydroSpec>, l: f64, g: f64) -> Result<HydroSettings
         panels_per_side: panels,
         omegas_rad_s: omegas,
         radiation_frequencies: nr,
-        interaction: h.interaction.unwrap_or(true),
+        interaction: match h.interaction {
+            None => true,
+            Some(InteractionSpec::Fixed(b)) => b,
+            // decided in `Scenario::new`, which knows the hull and the speed
+            Some(InteractionSpec::Mode(InteractionMode::Auto)) => true,
+        },
+        interaction_criterion: None,
     })
 }
 

@@ -46,9 +46,10 @@ pub mod synthetic;
 
 pub use fit::{FitError, FitOptions, KernelFitReport, RadiationKernel};
 pub use plant::{
-    constant_coefficient, database_rao, diagnose_instability, fit_kernels, fluid_memory, FitReport,
-    FittedKernels, FrozenFrequency, MeasurePoint, ModelError, Plant, PlantExport, PlantKind,
-    StateSpaceMatrices, UnstableMode, INPUT_HEAVE_FORCE, INPUT_PITCH_MOMENT, OUT_HEAVE,
-    OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC, OUT_PITCH_RATE, OUT_POINTS,
-    OUT_RAD_FORCE, OUT_RAD_MOMENT, STATE_HEAVE, STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
+    constant_coefficient, database_rao, diagnose_instability, fit_kernels, fluid_memory,
+    fluid_memory_targeted, FitReport, FittedKernels, FrozenFrequency, MeasurePoint, ModelError,
+    Plant, PlantExport, PlantKind, StateSpaceMatrices, UnstableMode, INPUT_HEAVE_FORCE,
+    INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
+    OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE, OUT_RAD_MOMENT, PLANT_R2_TARGET, STATE_HEAVE,
+    STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
 };

@@ -852,6 +852,42 @@ pub fn fit_kernels(
     ))
 }
 
+/// R² of A(ω) and B(ω) that the scenario plants aim for (`ridecontrol run`, `model` and the
+/// time-domain design evaluator; see [`fluid_memory_targeted`]). Tighter than the acceptance
+/// floor 0.99 of [`FitOptions::r2_min`] because R² ≥ 0.99 of the strip integrals does not
+/// give the RAOs within 2 %: on the WPC at 3.7 m/s (2 × demihull sections, the scenario's
+/// `"interaction": "auto"`) the 0.99 fits (order 3, 19 states) leave 6-10 % on the heave RAO
+/// at ω_e 10-11 rad/s, at the pitch resonance and in the encounter spectrum's peak; the
+/// 0.999 fits (orders 5-6, 30 states) reproduce the strip RAOs within 2 % / 3° from 2.6 to
+/// 30 rad/s (tests/model_fit_wpc.rs).
+pub const PLANT_R2_TARGET: f64 = 0.999;
+
+/// [`fluid_memory`] with the R² target `r2_target` tried first (when it is above
+/// `opts.r2_min`): its plant is returned when the fit passes and the plant is stable;
+/// otherwise the plant of `opts` itself (the acceptance floor), whatever its stability (the
+/// caller checks [`FitReport::max_pole_real_rad_s`]). The report's `options.r2_min` says
+/// which was used. Data whose fits cannot reach the target (sharp 2-D resonances of coupled
+/// twin-hull sections) cost the time of the failed attempt.
+pub fn fluid_memory_targeted(
+    db: &HydroDatabase,
+    opts: &FitOptions,
+    r2_target: f64,
+    points: &[MeasurePoint],
+) -> Result<(Plant, FitReport), ModelError> {
+    if r2_target > opts.r2_min && r2_target < 1.0 {
+        let strict = FitOptions {
+            r2_min: r2_target,
+            ..opts.clone()
+        };
+        if let Ok((p, r)) = fluid_memory(db, &strict, points) {
+            if r.max_pole_real_rad_s < 0.0 {
+                return Ok((p, r));
+            }
+        }
+    }
+    fluid_memory(db, opts, points)
+}
+
 /// Fluid-memory (Cummins) plant with exact forward-speed maps.
 ///
 /// Fits the zero-speed kernels (see [`fit_kernels`]) and applies the STF speed dependence

@@ -22,8 +22,8 @@ use crate::control::{Controller, ControllerConfig};
 use crate::error::{in_range, InvalidInput};
 use crate::hydro::HydroDatabase;
 use crate::model::{
-    constant_coefficient, diagnose_instability, fluid_memory, FitOptions, FitReport,
-    FrozenFrequency, MeasurePoint, ModelError, Plant,
+    constant_coefficient, diagnose_instability, fluid_memory_targeted, FitOptions, FitReport,
+    FrozenFrequency, MeasurePoint, ModelError, Plant, PLANT_R2_TARGET,
 };
 use crate::sim::{
     add_orbital_forcing, plant_with_lift_terms, wave_components, ClosedLoop, ExcitationCoverage,
@@ -242,7 +242,8 @@ pub fn build_plants(
     ];
     let (hull, report) = match run.plant {
         PlantChoice::FluidMemory => {
-            let (p, r) = fluid_memory(db, &FitOptions::default(), &points)?;
+            let (p, r) =
+                fluid_memory_targeted(db, &FitOptions::default(), PLANT_R2_TARGET, &points)?;
             // A run of an unstable plant only diverges: refuse it here, with the eigenvalues
             // and their likely causes (`ridecontrol run` and `model` both come here).
             if r.max_pole_real_rad_s >= 0.0 {

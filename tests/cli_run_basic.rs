@@ -22,8 +22,10 @@ fn setup(edit: impl Fn(&mut serde_json::Value)) -> (tempfile::TempDir, PathBuf) 
     let text = std::fs::read_to_string(root.join("scenarios/wpc_sea_state5_rcs.json")).unwrap();
     let mut s: serde_json::Value = serde_json::from_str(&text).unwrap();
     s["name"] = "cli_small".into();
-    s["hydro"] = serde_json::json!({"stations": 21, "panels_per_side": 8, "frequencies": 16,
-        "omega_max_rad_s": 12.0, "radiation_frequencies": 12});
+    // Coarse stations; 16 panels per side (8 resolve too few radiation frequencies for the
+    // fluid-memory fit the scenario's plant needs) and the scenario's "auto" interaction.
+    s["hydro"] = serde_json::json!({"stations": 21, "panels_per_side": 16, "frequencies": 16,
+        "omega_max_rad_s": 12.0, "radiation_frequencies": 12, "interaction": "auto"});
     s["sea"]["components"] = 50.into();
     s["sea"]["omega_max_rad_s"] = 12.0.into();
     s["simulation"]["duration_s"] = 20.0.into();
@@ -223,4 +225,24 @@ fn model_export_has_named_matrices_and_refuses_to_overwrite() {
     assert_eq!(v["actuator_inputs"].as_array().unwrap().len(), 4);
     let again = run_in(dir.path(), &["model", "small.json", "--export", "m.json"]);
     assert_eq!(again.status.code(), Some(2));
+}
+
+/// The fluid-memory plant on coupled twin-hull sections at 3.7 m/s is unstable: `model` (and
+/// `run`) refuse it with exit code 1, naming the eigenvalue and its likely cause.
+#[test]
+fn unstable_fluid_memory_plant_is_refused_with_its_eigenvalues() {
+    let (dir, _) = setup(|s| s["hydro"]["interaction"] = true.into());
+    for args in [
+        &["model", "small.json", "--export", "m.json"][..],
+        &["run", "small.json", "--no-log"][..],
+    ] {
+        let out = run_in(dir.path(), args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("unstable") && err.contains("λ = +") && err.contains("divergence"),
+            "{err}"
+        );
+    }
+    assert!(!dir.path().join("m.json").exists());
 }

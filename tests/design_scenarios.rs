@@ -112,13 +112,20 @@ fn small_design_run_scenario(dir: &Path) -> PathBuf {
         .to_string_lossy()
         .into_owned()
         .into();
-    s["hydro"] = serde_json::json!({"stations": 21, "panels_per_side": 8, "frequencies": 16,
-        "omega_max_rad_s": 12.0, "radiation_frequencies": 12});
+    // Coarse stations; 16 panels per side (8 resolve too few radiation frequencies for the
+    // fluid-memory fit the scenario's plant needs) and the scenario's "auto" interaction.
+    s["hydro"] = serde_json::json!({"stations": 21, "panels_per_side": 16, "frequencies": 16,
+        "omega_max_rad_s": 12.0, "radiation_frequencies": 12, "interaction": "auto"});
     s["sea"]["components"] = 40.into();
     s["sea"]["omega_max_rad_s"] = 12.0.into();
     s["simulation"]["duration_s"] = 8.0.into();
     s["simulation"]["ramp_s"] = 2.0.into();
     s["design"]["database_file"] = "db.json".into();
+    // The design database is the synthetic WPC, whose made-up a(ω) and b(ω) are not a causal
+    // (Kramers-Kronig) pair: the fluid-memory fit of its Z35 coupling is refused (best R²(B)
+    // 0.35), so the runs of the designs evaluated on it use the constant-coefficient plant
+    // (the scenario itself has moved to the fluid-memory plant on its strip database).
+    s["simulation"]["plant"] = "constant_coefficient".into();
     let p = dir.join("small.json");
     std::fs::write(&p, serde_json::to_string_pretty(&s).unwrap()).unwrap();
     p

@@ -207,6 +207,14 @@ fn linear_case_matches_the_frequency_domain_evaluator() {
         }))
         .unwrap(),
     );
+    // 160 wave frequencies, not the scenario's 40: the Wigley's pitch resonance (ζ ≈ 0.09 at
+    // ω_e 7.1 rad/s) is sharp, and on the 40-frequency grid the fluid-memory fits are off
+    // the strip RAO by up to 2 % between the grid points there (R² ≥ 0.99 fit: +2.7 %,
+    // the scenario's R² ≥ 0.999 target: −2.0 %, against a 400-frequency database), so the
+    // time-domain pitch RMS was 0.4803 (0.99 fit) or 0.4717 (0.999) against the
+    // frequency-domain 0.4825. On 160 frequencies the fit is within 0.5 % there and the
+    // frequency-domain figure has converged (0.48223 on 80 and 160 frequencies).
+    file.hydro.as_mut().unwrap().frequencies = Some(160);
     let sim = file.simulation.as_mut().unwrap();
     sim.duration_s = 1200.0;
     sim.ramp_s = 10.0;
@@ -234,8 +242,10 @@ fn linear_case_matches_the_frequency_domain_evaluator() {
     let r = td.simulate(&d).unwrap();
     assert!(r.metrics.tfoil_limit_fraction < 1e-12 && r.metrics.trimtab_limit_fraction < 1e-12);
     eprintln!("time domain {a:?}\nfrequency domain {b:?}");
-    // Measured: heave 0.4 %, pitch 0.3 %, bow acceleration 0.8 % (naked hull: 0.7, 0.8,
-    // 1.4 %; the frequency-domain band holds 94 % of the spectrum's variance).
+    // Measured (160 frequencies, the R² ≥ 0.999 plant): heave 0.8 %, pitch 0.8 %, bow
+    // acceleration 0.8 % (on 40 frequencies with the R² ≥ 0.99 plant it was 0.4, 0.3, 0.8 %,
+    // naked hull 0.7, 0.8, 1.4 %; the frequency-domain band holds 94 % of the spectrum's
+    // variance).
     for (name, x, y, tol) in [
         ("heave", a.heave, b.heave, 0.02),
         ("pitch", a.pitch, b.pitch, 0.02),

@@ -366,14 +366,24 @@ fn auto_head_case(speed: &str, extra: &str, band: (f64, f64), states: usize) {
 /// rad/s (λ/L 6 to 0.3).
 #[test]
 fn wpc_fn04_head_seas_fluid_memory_on_demihull_sections_is_stable_and_matches_strip_raos() {
-    auto_head_case(r#"{"froude":0.4}"#, r#","frequencies":40"#, (0.0, f64::INFINITY), 29);
+    auto_head_case(
+        r#"{"froude":0.4}"#,
+        r#","frequencies":40"#,
+        (0.0, f64::INFINITY),
+        29,
+    );
 }
 
 /// Fn 0.5 head seas (wpc_regular_fn05_*): item 4 over the whole database, ω_e 2.45-23.9
 /// rad/s.
 #[test]
 fn wpc_fn05_head_seas_fluid_memory_on_demihull_sections_is_stable_and_matches_strip_raos() {
-    auto_head_case(r#"{"froude":0.5}"#, r#","frequencies":40"#, (0.0, f64::INFINITY), 29);
+    auto_head_case(
+        r#"{"froude":0.5}"#,
+        r#","frequencies":40"#,
+        (0.0, f64::INFINITY),
+        29,
+    );
 }
 
 /// 3.7 m/s head seas, the database of the irregular scenarios (wpc_sea_state5_*.json, 48

@@ -16,6 +16,12 @@
 //!   applied as exact algebraic maps derived from the relative-motion operator (see
 //!   [`fluid_memory`] for the derivation). Its [`FitReport`] is serialisable; a failing fit is
 //!   refused with a typed [`ModelError`].
+//! - [`fluid_memory_targeted`]: the scenario plants' builder, which aims for R² ≥
+//!   [`PLANT_R2_TARGET`] (0.999) and falls back to the 0.99 floor; [`diagnose_instability`]:
+//!   the unstable eigenvalues of a plant and their likely causes (static divergence from the
+//!   U²A⁰ terms, lightly damped radiation modes pushed over by the non-passive speed maps,
+//!   rigid-body modes), which the scenario pipeline reports as [`ModelError::Unstable`]
+//!   when it refuses an unstable fluid-memory plant.
 //! - [`Plant::frequency_response`], [`Plant::wave_response`] (RAOs), [`database_rao`] (the
 //!   database's own 2×2 impedance), [`Plant::export`] (continuous and ZOH-discrete matrices for
 //!   python-control / MATLAB).

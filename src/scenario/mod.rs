@@ -171,8 +171,9 @@ pub struct HydroSpec {
     pub interaction: Option<InteractionSpec>,
 }
 
-/// The `hydro.interaction` setting: a fixed choice or the speed criterion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// The `hydro.interaction` setting: a fixed choice or the speed criterion. Reads `true`,
+/// `false` or `"auto"`; anything else is an error naming the three.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(untagged)]
 pub enum InteractionSpec {
     /// `true`: coupled twin sections; `false`: 2 × demihull.
@@ -188,6 +189,28 @@ pub enum InteractionMode {
     /// Coupled twin sections when at least [`crate::hydro::MIN_GAP_ROUND_TRIPS`] round trips
     /// of the gap fit in the passage time, else 2 × demihull.
     Auto,
+}
+
+impl<'de> Deserialize<'de> for InteractionSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = InteractionSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("true, false or \"auto\"")
+            }
+            fn visit_bool<E: serde::de::Error>(self, b: bool) -> Result<Self::Value, E> {
+                Ok(InteractionSpec::Fixed(b))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                match v {
+                    "auto" => Ok(InteractionSpec::Mode(InteractionMode::Auto)),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 impl From<bool> for InteractionSpec {
@@ -508,6 +531,38 @@ fn validate_hydro(h: Option<&HydroSpec>, l: f64, g: f64) -> Result<HydroSettings
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn interaction_reads_true_false_and_auto_and_names_them_on_bad_input() {
+        let read =
+            |v: &str| serde_json::from_str::<HydroSpec>(&format!(r#"{{"interaction":{v}}}"#));
+        assert_eq!(
+            read("true").unwrap().interaction,
+            Some(InteractionSpec::Fixed(true))
+        );
+        assert_eq!(
+            read("false").unwrap().interaction,
+            Some(InteractionSpec::Fixed(false))
+        );
+        assert_eq!(
+            read(r#""auto""#).unwrap().interaction,
+            Some(InteractionSpec::Mode(InteractionMode::Auto))
+        );
+        for bad in [r#""sometimes""#, "1"] {
+            let e = read(bad).unwrap_err().to_string();
+            assert!(e.contains(r#"true, false or "auto""#), "{bad}: {e}");
+        }
+        // written back as it was read
+        let h = read(r#""auto""#).unwrap();
+        assert_eq!(
+            serde_json::to_string(&h).unwrap(),
+            r#"{"interaction":"auto"}"#
+        );
+        assert_eq!(
+            serde_json::to_string(&read("false").unwrap()).unwrap(),
+            r#"{"interaction":false}"#
+        );
+    }
 
     fn file(json: &str) -> ScenarioFile {
         serde_json::from_str(json).unwrap()

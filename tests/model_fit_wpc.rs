@@ -478,3 +478,35 @@ fn wpc_following_seas_fluid_memory_on_demihull_sections_is_stable() {
     let wn = pitch_resonance(&db);
     assert!(assert_item4(&plant, &db, (1.0, 25.0), wn) >= 20);
 }
+
+/// The limit of the treatment: route 2 of the task (the ω → 0 limit of the U²A⁰ terms) is
+/// not implemented. On 2 × demihull sections the net static pitch stiffness k55 of the
+/// scenario plant falls with speed (C55 9208 N m/rad; k55 6473 at Fn 0.4, 4976 at Fn 0.5,
+/// 3160 at 3.7 m/s, 1474 at 4.2 m/s) because the Munk-type U²·A⁰(ω → 0) uses the 2-D
+/// low-frequency strip added mass (405 kg at 0.13 rad/s against A∞ = 47 kg, growing without
+/// bound as ω → 0, where strip theory is not valid); at 5 m/s (Fn 0.81) it is negative and
+/// the plant diverges statically (k55 −1653, λ = +0.040 1/s). The diagnosis says so.
+#[test]
+fn wpc_demihull_plant_diverges_statically_above_about_4_5_m_s() {
+    let sc = wpc_scenario(
+        r#"{"speed_mps":5.0}"#,
+        180.0,
+        r#""auto""#,
+        r#","frequencies":48,"omega_max_rad_s":14.0"#,
+    );
+    let db = build_database(&sc, &FrankSections::default()).unwrap();
+    let (plant, rep) =
+        fluid_memory_targeted(&db, &FitOptions::default(), PLANT_R2_TARGET, &[]).unwrap();
+    assert_eq!(rep.options.r2_min, PLANT_R2_TARGET);
+    assert!(rep.max_pole_real_rad_s > 0.0);
+    let k = static_stiffness(&plant);
+    assert!(k[3] < 0.0, "{k:?}");
+    let modes = diagnose_instability(&plant);
+    assert!(!modes.is_empty());
+    assert!(
+        modes
+            .iter()
+            .all(|m| m.im_rad_s == 0.0 && m.cause.contains("static divergence")),
+        "{modes:?}"
+    );
+}

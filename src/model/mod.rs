@@ -17,7 +17,8 @@
 //!   [`fluid_memory`] for the derivation). Its [`FitReport`] is serialisable; a failing fit is
 //!   refused with a typed [`ModelError`].
 //! - [`fluid_memory_targeted`]: the scenario plants' builder, which aims for R² ≥
-//!   [`PLANT_R2_TARGET`] (0.999) and falls back to the 0.99 floor; [`diagnose_instability`]:
+//!   [`PLANT_R2_TARGET`] (0.999) and falls back to the 0.99 floor when no fit reaches it;
+//!   [`diagnose_instability`]:
 //!   the unstable eigenvalues of a plant and their likely causes (static divergence from the
 //!   U²A⁰ terms, lightly damped radiation modes pushed over by the non-passive speed maps,
 //!   rigid-body modes), which the scenario pipeline reports as [`ModelError::Unstable`]

@@ -863,11 +863,16 @@ pub fn fit_kernels(
 pub const PLANT_R2_TARGET: f64 = 0.999;
 
 /// [`fluid_memory`] with the R² target `r2_target` tried first (when it is above
-/// `opts.r2_min`): its plant is returned when the fit passes and the plant is stable;
-/// otherwise the plant of `opts` itself (the acceptance floor), whatever its stability (the
-/// caller checks [`FitReport::max_pole_real_rad_s`]). The report's `options.r2_min` says
-/// which was used. Data whose fits cannot reach the target (sharp 2-D resonances of coupled
-/// twin-hull sections) cost the time of the failed attempt.
+/// `opts.r2_min`); only when no fit reaches the target (sharp 2-D resonances of coupled
+/// twin-hull sections, for example) is the plant of `opts` itself, the acceptance floor,
+/// returned. The report's `options.r2_min` says which was used. The plant may be unstable
+/// (check [`FitReport::max_pole_real_rad_s`], or [`diagnose_instability`]): an unstable
+/// target fit is returned as it is, not replaced by a floor fit that happens to be stable.
+/// Why: above about 4.5 m/s on the WPC (Fn 0.73, 2 × demihull sections) the target fit
+/// diverges statically, the Munk-type U²·A⁰(ω → 0) of the 2-D strip added mass (which grows
+/// without bound as ω → 0, where strip theory is not valid) exceeding C55, while the floor
+/// fit, extrapolating a smaller zero-frequency added mass, stays stable up to 5.5 m/s: its
+/// stability there is an artefact of the fit, not a property of the strip model.
 pub fn fluid_memory_targeted(
     db: &HydroDatabase,
     opts: &FitOptions,
@@ -879,10 +884,9 @@ pub fn fluid_memory_targeted(
             r2_min: r2_target,
             ..opts.clone()
         };
-        if let Ok((p, r)) = fluid_memory(db, &strict, points) {
-            if r.max_pole_real_rad_s < 0.0 {
-                return Ok((p, r));
-            }
+        match fluid_memory(db, &strict, points) {
+            Err(ModelError::Fit(_)) | Err(ModelError::NotPassive { .. }) => {}
+            other => return other,
         }
     }
     fluid_memory(db, opts, points)

@@ -230,7 +230,7 @@ pub struct PreparedRun {
 /// The plant of a run: bare hull plant (fluid memory or constant coefficient at the encounter
 /// spectrum peak) with measure points bow, CG, stern, and the same with the surfaces' linear
 /// terms. The fluid-memory plant aims for R² ≥ [`PLANT_R2_TARGET`] (falling back to the 0.99
-/// floor), and an unstable one is refused ([`ModelError::Unstable`], with its eigenvalues
+/// floor when no fit reaches it), and an unstable one is refused ([`ModelError::Unstable`], with its eigenvalues
 /// and their likely causes).
 pub fn build_plants(
     db: &HydroDatabase,

@@ -16,6 +16,13 @@
 //!   applied as exact algebraic maps derived from the relative-motion operator (see
 //!   [`fluid_memory`] for the derivation). Its [`FitReport`] is serialisable; a failing fit is
 //!   refused with a typed [`ModelError`].
+//! - [`fluid_memory_targeted`]: the scenario plants' builder, which aims for R² ≥
+//!   [`PLANT_R2_TARGET`] (0.999) and falls back to the 0.99 floor when no fit reaches it;
+//!   [`diagnose_instability`]:
+//!   the unstable eigenvalues of a plant and their likely causes (static divergence from the
+//!   U²A⁰ terms, lightly damped radiation modes pushed over by the non-passive speed maps,
+//!   rigid-body modes), which the scenario pipeline reports as [`ModelError::Unstable`]
+//!   when it refuses an unstable fluid-memory plant.
 //! - [`Plant::frequency_response`], [`Plant::wave_response`] (RAOs), [`database_rao`] (the
 //!   database's own 2×2 impedance), [`Plant::export`] (continuous and ZOH-discrete matrices for
 //!   python-control / MATLAB).
@@ -46,9 +53,10 @@ pub mod synthetic;
 
 pub use fit::{FitError, FitOptions, KernelFitReport, RadiationKernel};
 pub use plant::{
-    constant_coefficient, database_rao, fit_kernels, fluid_memory, FitReport, FittedKernels,
-    FrozenFrequency, MeasurePoint, ModelError, Plant, PlantExport, PlantKind, StateSpaceMatrices,
-    INPUT_HEAVE_FORCE, INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH,
-    OUT_PITCH_ACC, OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE, OUT_RAD_MOMENT, STATE_HEAVE,
+    constant_coefficient, database_rao, diagnose_instability, fit_kernels, fluid_memory,
+    fluid_memory_targeted, FitReport, FittedKernels, FrozenFrequency, MeasurePoint, ModelError,
+    Plant, PlantExport, PlantKind, StateSpaceMatrices, UnstableMode, INPUT_HEAVE_FORCE,
+    INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
+    OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE, OUT_RAD_MOMENT, PLANT_R2_TARGET, STATE_HEAVE,
     STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
 };

@@ -1,21 +1,52 @@
-//! The numerical kernels of the wave-component banks: phasor rotation and the real parts of
-//! complex dot products `Re Σ_i c_i p_i`, alone or fused with the rotation for a packed set of
-//! tracked channels.
+//! The numerical kernels of the exact stepper: phasor rotation of the wave-component banks and
+//! the real parts of complex dot products `Re Σ_i c_i p_i`, alone or fused with the rotation
+//! for a packed set of tracked channels, and the plant update `x ← Φ x + Γ u`.
 //!
 //! ## Bitwise reproducibility
 //!
-//! Every kernel accumulates in the same fixed order: 8 lanes (component `i` goes to lane
+//! Every bank kernel accumulates in the same fixed order: 8 lanes (component `i` goes to lane
 //! `i mod 8`), each lane `acc ← fma(c_re, p_re, acc)` then `acc ← fma(−c_im, p_im, acc)`, lanes
 //! combined as `((a0+a1)+(a2+a3)) + ((a4+a5)+(a6+a7))`. Component arrays are zero-padded to a
 //! multiple of 8 (padding: phasor 0, rotation 0, coefficient 0), so there is no tail. The
-//! phasor update is `p ← (fma(x, c, −y d), fma(x, d, y c))`. `f64::mul_add` is correctly rounded
-//! whether the CPU has an FMA unit or not, so the result is the same bit pattern on every
-//! machine, for the fused and the stand-alone kernel alike (a channel evaluated on demand equals
-//! the tracked value). The bodies are compiled twice (baseline, AVX2+FMA) and chosen once at
-//! run time; the instruction set changes the speed, never the bits. (An AVX-512 build was
-//! tried: LLVM vectorised these loops with gathers and scatters there, 3-5 × slower.)
+//! phasor update is `p ← (fma(x, c, −y d), fma(x, d, y c))`. The plant update sums each row
+//! in column order without fusing, `o_i ← (γ_i0 u_0 + γ_i1 u_1)`, then `o_i ← o_i + φ_ij x_j`
+//! for j = 0, 1, … (the order of the column-AXPY loop it replaced, so the bits did not
+//! change). `f64::mul_add` is correctly rounded whether the CPU has an FMA unit or not, and
+//! `fmadd(a, b, c)`, `fmsub(a, b, c)` and `fnmadd(a, b, c) = −(a·b) + c` are the single-rounding
+//! `fma(a, b, c)`, `fma(a, b, −c)` and `fma(−a, b, c)`, so the result is the same bit pattern
+//! on every machine, for the fused and the stand-alone kernel alike (a channel evaluated on
+//! demand equals the tracked value).
+//!
+//! ## Instruction sets
+//!
+//! Three implementations, chosen once at run time ([`Isa`]); the instruction set changes the
+//! speed, never the bits:
+//!
+//! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it;
+//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves; the fused
+//!   kernel runs the low and the high half as two passes over the blocks, so the M
+//!   accumulators of one half (at most 8 registers of the 16) stay in registers;
+//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes. Compiled only
+//!   with the cargo feature `avx512` (its intrinsics need rustc 1.89, above the crate's MSRV);
+//!   on AMD Zen 4, which splits 512-bit operations into two 256-bit halves, it runs at the
+//!   speed of the AVX2 path, so the default build loses nothing on that machine.
+//!
+//! Explicit intrinsics because LLVM's own vectorisation of these loops for AVX-512 used
+//! gathers and scatters (3-5 × slower than AVX2). The fused kernel rotates a block of 8
+//! components in registers, stores it, and accumulates all M channels from the registers, so
+//! each phasor is loaded once per step. Per block of 8 components it costs 4 + 2M loads,
+//! 2 stores, 2 multiplies and 2 + 2M FMAs; the accumulator chains (2 dependent FMAs per block
+//! and channel) bound it from below by 2 FMA latencies per block, whatever M.
+//!
+//! The `*_on` functions run a chosen implementation; the crate itself calls only the
+//! dispatching ones, the `*_on` are for `tests/sim_kernel.rs` (bitwise equality of the
+//! implementations) and `benches/kernel.rs`, which compile this file as a module of their own
+//! (hence `allow(dead_code)` on them).
 
 use std::sync::atomic::{AtomicU8, Ordering};
+
+#[cfg(target_arch = "x86_64")]
+use std::arch::x86_64::*;
 
 /// Lanes of the fixed accumulation order.
 pub(crate) const LANES: usize = 8;
@@ -25,7 +56,33 @@ pub(crate) fn padded(n: usize) -> usize {
     n.div_ceil(LANES) * LANES
 }
 
-/// 0 = not detected yet, 1 = baseline, 2 = AVX2 + FMA.
+/// An implementation of the kernels (all give the same bits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(dead_code)]
+pub(crate) enum Isa {
+    /// Portable Rust.
+    Baseline,
+    /// AVX2 + FMA intrinsics.
+    Avx2,
+    /// AVX-512F intrinsics.
+    Avx512,
+}
+
+#[allow(dead_code)]
+impl Isa {
+    /// Every implementation, slowest first.
+    pub(crate) const ALL: [Isa; 3] = [Isa::Baseline, Isa::Avx2, Isa::Avx512];
+
+    fn code(self) -> u8 {
+        match self {
+            Isa::Baseline => 1,
+            Isa::Avx2 => 2,
+            Isa::Avx512 => 3,
+        }
+    }
+}
+
+/// 0 = not detected yet, else [`Isa::code`] of the best supported implementation.
 static LEVEL: AtomicU8 = AtomicU8::new(0);
 
 #[inline]
@@ -41,7 +98,11 @@ fn level() -> u8 {
 
 #[cfg(target_arch = "x86_64")]
 fn detect() -> u8 {
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+    if cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f") {
+        3
+    } else if std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("fma")
+    {
         2
     } else {
         1
@@ -53,13 +114,43 @@ fn detect() -> u8 {
     1
 }
 
+/// The implementation the dispatching kernels use on this machine (the fastest supported).
+#[allow(dead_code)]
+pub(crate) fn active_isa() -> Isa {
+    match level() {
+        3 => Isa::Avx512,
+        2 => Isa::Avx2,
+        _ => Isa::Baseline,
+    }
+}
+
+/// Whether `isa` can run on this machine (every level below the detected one can: AVX-512F
+/// implies AVX2 and FMA).
+#[allow(dead_code)]
+pub(crate) fn supported(isa: Isa) -> bool {
+    isa.code() <= level()
+}
+
+/// The level a request for `isa` runs at: itself if supported, else the baseline.
+#[inline]
+#[allow(dead_code)]
+fn checked(isa: Isa) -> u8 {
+    if supported(isa) {
+        isa.code()
+    } else {
+        1
+    }
+}
+
 #[inline(always)]
 fn combine(acc: &[f64; LANES]) -> f64 {
     ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]))
 }
 
-#[inline(always)]
-fn re_dot_body(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
+// ---------------------------------------------------------------------------------------------
+// Baseline (portable) bodies.
+
+fn re_dot_base(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
     let mut acc = [0.0f64; LANES];
     for (((a, b), p), q) in cr
         .chunks_exact(LANES)
@@ -76,9 +167,9 @@ fn re_dot_body(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
 }
 
 #[inline(always)]
-fn rotate_body(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
-    // A plain element-wise loop over contiguous slices: vectorised with ordinary loads and
-    // stores (a chunked form with stores was compiled to gathers and scatters).
+fn rotate_scalar(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+    // A plain element-wise loop over contiguous slices (a chunked form with stores was
+    // vectorised with gathers and scatters).
     let n = pr.len().min(pi.len()).min(rr.len()).min(ri.len());
     let (pr, pi, rr, ri) = (&mut pr[..n], &mut pi[..n], &rr[..n], &ri[..n]);
     for i in 0..n {
@@ -88,12 +179,12 @@ fn rotate_body(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     }
 }
 
-/// Rotate, then evaluate `out.len()` packed channels at the new phasors. `packed_re/_im` hold,
-/// per block of 8 components, the 8 coefficients of channel 0, then of channel 1, ...
-/// Two passes over the components (rotation with stores, then the loads-only accumulation of
-/// all channels, each block of phasors read once), both in L1.
-#[inline(always)]
-fn advance_eval_body(
+fn rotate_base(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+    rotate_scalar(pr, pi, rr, ri);
+}
+
+/// Two passes: the rotation with stores, then the loads-only accumulation of all channels.
+fn advance_eval_base(
     pr: &mut [f64],
     pi: &mut [f64],
     rr: &[f64],
@@ -102,24 +193,21 @@ fn advance_eval_body(
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    rotate_body(pr, pi, rr, ri);
+    rotate_scalar(pr, pi, rr, ri);
     match out.len() {
         0 => {}
-        1 => accumulate::<1>(pr, pi, packed_re, packed_im, out),
-        2 => accumulate::<2>(pr, pi, packed_re, packed_im, out),
-        3 => accumulate::<3>(pr, pi, packed_re, packed_im, out),
-        4 => accumulate::<4>(pr, pi, packed_re, packed_im, out),
-        5 => accumulate::<5>(pr, pi, packed_re, packed_im, out),
-        6 => accumulate::<6>(pr, pi, packed_re, packed_im, out),
-        7 => accumulate::<7>(pr, pi, packed_re, packed_im, out),
-        _ => accumulate::<8>(pr, pi, packed_re, packed_im, &mut out[..8]),
+        1 => accumulate_base::<1>(pr, pi, packed_re, packed_im, out),
+        2 => accumulate_base::<2>(pr, pi, packed_re, packed_im, out),
+        3 => accumulate_base::<3>(pr, pi, packed_re, packed_im, out),
+        4 => accumulate_base::<4>(pr, pi, packed_re, packed_im, out),
+        5 => accumulate_base::<5>(pr, pi, packed_re, packed_im, out),
+        6 => accumulate_base::<6>(pr, pi, packed_re, packed_im, out),
+        7 => accumulate_base::<7>(pr, pi, packed_re, packed_im, out),
+        _ => accumulate_base::<8>(pr, pi, packed_re, packed_im, &mut out[..8]),
     }
 }
 
-/// The loads-only pass of [`advance_eval_body`] for `M` channels (a compile-time count, so
-/// the channel loop is unrolled and only the lanes are vectorised).
-#[inline(always)]
-fn accumulate<const M: usize>(
+fn accumulate_base<const M: usize>(
     pr: &[f64],
     pi: &[f64],
     packed_re: &[f64],
@@ -150,48 +238,565 @@ fn accumulate<const M: usize>(
     }
 }
 
-macro_rules! dispatch {
-    ($body:ident, $avx2:ident, ($($arg:ident : $ty:ty),*) -> $ret:ty) => {
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn $avx2($($arg: $ty),*) -> $ret {
-            $body($($arg),*)
+fn plant_update_base(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &mut [f64]) {
+    let n = out.len();
+    let np = padded(n);
+    let (g0, g1) = (&gamma[..n], &gamma[np..np + n]);
+    for ((o, a), b) in out.iter_mut().zip(g0).zip(g1) {
+        *o = a * u[0] + b * u[1];
+    }
+    for (col, &xj) in phi.chunks_exact(np).zip(&x[..n]) {
+        for (o, a) in out.iter_mut().zip(col) {
+            *o += a * xj;
         }
-    };
+    }
 }
 
-dispatch!(re_dot_body, re_dot_avx2,
-    (cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64);
-dispatch!(rotate_body, rotate_avx2,
-    (pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) -> ());
-dispatch!(advance_eval_body, advance_eval_avx2,
-    (pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64], packed_re: &[f64], packed_im: &[f64],
-     out: &mut [f64]) -> ());
+// ---------------------------------------------------------------------------------------------
+// AVX-512F bodies: one 512-bit register = the 8 lanes of a block (cargo feature `avx512`:
+// the intrinsics and `target_feature(enable = "avx512f")` need rustc 1.89, above the crate's
+// MSRV).
 
-/// `Re Σ_i (cr_i + i ci_i)(pr_i + i pi_i)` in the fixed order (lengths: multiples of 8).
+#[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+#[allow(clippy::incompatible_msrv)] // the opt-in feature `avx512` documents rustc >= 1.89
+mod avx512 {
+    use super::*;
+
+    /// Lanes → `((a0+a1)+(a2+a3)) + ((a4+a5)+(a6+a7))` in registers (a store and 8 scalar
+    /// reloads would stall on store forwarding): swap neighbours and add, swap pairs within
+    /// 256 bits and add, swap the 256-bit halves and add; lane 0 then holds the combination
+    /// (each sum `x + y` is bitwise `y + x`).
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn reduce(a: __m512d) -> f64 {
+        let t = _mm512_add_pd(a, _mm512_permute_pd::<0x55>(a));
+        let u = _mm512_add_pd(t, _mm512_permutex_pd::<0x4E>(t));
+        let v = _mm512_add_pd(u, _mm512_shuffle_f64x2::<0x4E>(u, u));
+        _mm512_cvtsd_f64(v)
+    }
+
+    /// One rotated block: (x c − y d, x d + y c) with the fixed roundings.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn rot(x: __m512d, y: __m512d, c: __m512d, d: __m512d) -> (__m512d, __m512d) {
+        (
+            _mm512_fmsub_pd(x, c, _mm512_mul_pd(y, d)),
+            _mm512_fmadd_pd(x, d, _mm512_mul_pd(y, c)),
+        )
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn re_dot(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
+        let blocks = cr.len().min(ci.len()).min(pr.len()).min(pi.len()) / LANES;
+        let mut acc = _mm512_setzero_pd();
+        for b in 0..blocks {
+            let o = b * LANES;
+            // SAFETY: o + 8 ≤ every length.
+            unsafe {
+                let p = _mm512_loadu_pd(pr.as_ptr().add(o));
+                let q = _mm512_loadu_pd(pi.as_ptr().add(o));
+                acc = _mm512_fmadd_pd(_mm512_loadu_pd(cr.as_ptr().add(o)), p, acc);
+                acc = _mm512_fnmadd_pd(_mm512_loadu_pd(ci.as_ptr().add(o)), q, acc);
+            }
+        }
+        reduce(acc)
+    }
+
+    /// Rotate the whole blocks; returns the number of values done.
+    #[target_feature(enable = "avx512f")]
+    fn rotate_blocks(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) -> usize {
+        let blocks = pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES;
+        for b in 0..blocks {
+            let o = b * LANES;
+            // SAFETY: o + 8 ≤ every length.
+            unsafe {
+                let (nr, ni) = rot(
+                    _mm512_loadu_pd(pr.as_ptr().add(o)),
+                    _mm512_loadu_pd(pi.as_ptr().add(o)),
+                    _mm512_loadu_pd(rr.as_ptr().add(o)),
+                    _mm512_loadu_pd(ri.as_ptr().add(o)),
+                );
+                _mm512_storeu_pd(pr.as_mut_ptr().add(o), nr);
+                _mm512_storeu_pd(pi.as_mut_ptr().add(o), ni);
+            }
+        }
+        blocks * LANES
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+        let done = rotate_blocks(pr, pi, rr, ri);
+        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
+    }
+
+    /// The fused kernel for `M` channels: rotate a block, store it, accumulate every channel
+    /// from the registers.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn fused<const M: usize>(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        let blocks = (pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES)
+            .min(kr.len().min(ki.len()) / (M * LANES));
+        let mut acc = [_mm512_setzero_pd(); M];
+        for b in 0..blocks {
+            let o = b * LANES;
+            let k = b * M * LANES;
+            // SAFETY: o + 8 ≤ the phasor lengths, k + 8M ≤ the packed lengths.
+            unsafe {
+                let (nr, ni) = rot(
+                    _mm512_loadu_pd(pr.as_ptr().add(o)),
+                    _mm512_loadu_pd(pi.as_ptr().add(o)),
+                    _mm512_loadu_pd(rr.as_ptr().add(o)),
+                    _mm512_loadu_pd(ri.as_ptr().add(o)),
+                );
+                _mm512_storeu_pd(pr.as_mut_ptr().add(o), nr);
+                _mm512_storeu_pd(pi.as_mut_ptr().add(o), ni);
+                for (ch, a) in acc.iter_mut().enumerate() {
+                    let c = k + ch * LANES;
+                    *a = _mm512_fmadd_pd(_mm512_loadu_pd(kr.as_ptr().add(c)), nr, *a);
+                    *a = _mm512_fnmadd_pd(_mm512_loadu_pd(ki.as_ptr().add(c)), ni, *a);
+                }
+            }
+        }
+        let done = blocks * LANES;
+        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
+        for (o, a) in out.iter_mut().zip(acc) {
+            *o = reduce(a);
+        }
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn advance_eval(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        match out.len() {
+            0 => rotate(pr, pi, rr, ri),
+            1 => fused::<1>(pr, pi, rr, ri, kr, ki, out),
+            2 => fused::<2>(pr, pi, rr, ri, kr, ki, out),
+            3 => fused::<3>(pr, pi, rr, ri, kr, ki, out),
+            4 => fused::<4>(pr, pi, rr, ri, kr, ki, out),
+            5 => fused::<5>(pr, pi, rr, ri, kr, ki, out),
+            6 => fused::<6>(pr, pi, rr, ri, kr, ki, out),
+            7 => fused::<7>(pr, pi, rr, ri, kr, ki, out),
+            _ => fused::<8>(pr, pi, rr, ri, kr, ki, &mut out[..8]),
+        }
+    }
+
+    /// `NB` blocks of 8 rows starting at row `r0`, all columns, kept in registers.
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn plant_rows<const NB: usize>(
+        phi: &[f64],
+        gamma: &[f64],
+        x: &[f64],
+        u: [f64; 2],
+        np: usize,
+        r0: usize,
+        out: &mut [f64],
+    ) {
+        let n = out.len();
+        let (u0, u1) = (_mm512_set1_pd(u[0]), _mm512_set1_pd(u[1]));
+        let mut acc = [_mm512_setzero_pd(); NB];
+        // SAFETY (all loads): r0 + 8 NB ≤ np, gamma holds 2 np and phi n np values (checked
+        // by the caller).
+        for (k, a) in acc.iter_mut().enumerate() {
+            let r = r0 + k * LANES;
+            unsafe {
+                *a = _mm512_add_pd(
+                    _mm512_mul_pd(_mm512_loadu_pd(gamma.as_ptr().add(r)), u0),
+                    _mm512_mul_pd(_mm512_loadu_pd(gamma.as_ptr().add(np + r)), u1),
+                );
+            }
+        }
+        for (j, &xj) in x[..n].iter().enumerate() {
+            let xv = _mm512_set1_pd(xj);
+            for (k, a) in acc.iter_mut().enumerate() {
+                let r = j * np + r0 + k * LANES;
+                unsafe {
+                    *a = _mm512_add_pd(*a, _mm512_mul_pd(_mm512_loadu_pd(phi.as_ptr().add(r)), xv));
+                }
+            }
+        }
+        let mut buf = [[0.0f64; LANES]; NB];
+        for (b, a) in buf.iter_mut().zip(acc) {
+            // SAFETY: `b` holds 8 doubles.
+            unsafe { _mm512_storeu_pd(b.as_mut_ptr(), a) };
+        }
+        let end = (r0 + NB * LANES).min(n);
+        for (o, v) in out[r0..end].iter_mut().zip(buf.as_flattened()) {
+            *o = *v;
+        }
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn plant_update(
+        phi: &[f64],
+        gamma: &[f64],
+        x: &[f64],
+        u: [f64; 2],
+        out: &mut [f64],
+    ) {
+        let np = padded(out.len());
+        let mut r0 = 0;
+        while r0 < np {
+            match (np - r0) / LANES {
+                1 => plant_rows::<1>(phi, gamma, x, u, np, r0, out),
+                2 => plant_rows::<2>(phi, gamma, x, u, np, r0, out),
+                3 => plant_rows::<3>(phi, gamma, x, u, np, r0, out),
+                _ => plant_rows::<4>(phi, gamma, x, u, np, r0, out),
+            }
+            r0 += 4 * LANES;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// AVX2 + FMA bodies: the 8 lanes of a block as two 256-bit halves.
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::*;
+
+    /// `(a0+a1)+(a2+a3)` of a half in registers (as `avx512::reduce`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn reduce_half(a: __m256d) -> f64 {
+        let t = _mm256_add_pd(a, _mm256_permute_pd::<0b0101>(a));
+        let u = _mm256_add_pd(t, _mm256_permute2f128_pd::<1>(t, t));
+        _mm256_cvtsd_f64(u)
+    }
+
+    /// Lanes 0-3 in `lo`, 4-7 in `hi` → the fixed combination.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn reduce(lo: __m256d, hi: __m256d) -> f64 {
+        reduce_half(lo) + reduce_half(hi)
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn rot(x: __m256d, y: __m256d, c: __m256d, d: __m256d) -> (__m256d, __m256d) {
+        (
+            _mm256_fmsub_pd(x, c, _mm256_mul_pd(y, d)),
+            _mm256_fmadd_pd(x, d, _mm256_mul_pd(y, c)),
+        )
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn re_dot(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
+        let blocks = cr.len().min(ci.len()).min(pr.len()).min(pi.len()) / LANES;
+        let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for b in 0..blocks {
+            let o = b * LANES;
+            // SAFETY: o + 8 ≤ every length.
+            unsafe {
+                let (p, q) = (pr.as_ptr().add(o), pi.as_ptr().add(o));
+                let (a, c) = (cr.as_ptr().add(o), ci.as_ptr().add(o));
+                lo = _mm256_fmadd_pd(_mm256_loadu_pd(a), _mm256_loadu_pd(p), lo);
+                hi = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), _mm256_loadu_pd(p.add(4)), hi);
+                lo = _mm256_fnmadd_pd(_mm256_loadu_pd(c), _mm256_loadu_pd(q), lo);
+                hi = _mm256_fnmadd_pd(_mm256_loadu_pd(c.add(4)), _mm256_loadu_pd(q.add(4)), hi);
+            }
+        }
+        reduce(lo, hi)
+    }
+
+    /// Rotate the 4 values at `o` (caller: o + 4 ≤ every length).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn rot_at(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        o: usize,
+    ) -> (__m256d, __m256d) {
+        // SAFETY: the caller's bound.
+        unsafe {
+            let (nr, ni) = rot(
+                _mm256_loadu_pd(pr.as_ptr().add(o)),
+                _mm256_loadu_pd(pi.as_ptr().add(o)),
+                _mm256_loadu_pd(rr.as_ptr().add(o)),
+                _mm256_loadu_pd(ri.as_ptr().add(o)),
+            );
+            _mm256_storeu_pd(pr.as_mut_ptr().add(o), nr);
+            _mm256_storeu_pd(pi.as_mut_ptr().add(o), ni);
+            (nr, ni)
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+        let blocks = pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES;
+        for b in 0..blocks {
+            let o = b * LANES;
+            // SAFETY: o + 8 ≤ every length.
+            unsafe {
+                rot_at(pr, pi, rr, ri, o);
+                rot_at(pr, pi, rr, ri, o + 4);
+            }
+        }
+        let done = blocks * LANES;
+        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
+    }
+
+    /// One half (`half` = 0: lanes 0-3, 4: lanes 4-7) of the fused kernel for `M` channels.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    fn fused_half<const M: usize>(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        blocks: usize,
+        half: usize,
+    ) -> [__m256d; M] {
+        let mut acc = [_mm256_setzero_pd(); M];
+        for b in 0..blocks {
+            let o = b * LANES + half;
+            let k = b * M * LANES + half;
+            // SAFETY: the caller's block count bounds o + 4 by the phasor lengths and
+            // k + 8(M − 1) + 4 by the packed ones.
+            unsafe {
+                let (nr, ni) = rot_at(pr, pi, rr, ri, o);
+                for (ch, a) in acc.iter_mut().enumerate() {
+                    let c = k + ch * LANES;
+                    *a = _mm256_fmadd_pd(_mm256_loadu_pd(kr.as_ptr().add(c)), nr, *a);
+                    *a = _mm256_fnmadd_pd(_mm256_loadu_pd(ki.as_ptr().add(c)), ni, *a);
+                }
+            }
+        }
+        acc
+    }
+
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn fused<const M: usize>(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        let blocks = (pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES)
+            .min(kr.len().min(ki.len()) / (M * LANES));
+        let lo = fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 0);
+        let hi = fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 4);
+        let done = blocks * LANES;
+        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
+        for ((o, l), h) in out.iter_mut().zip(lo).zip(hi) {
+            *o = reduce(l, h);
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn advance_eval(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        match out.len() {
+            0 => rotate(pr, pi, rr, ri),
+            1 => fused::<1>(pr, pi, rr, ri, kr, ki, out),
+            2 => fused::<2>(pr, pi, rr, ri, kr, ki, out),
+            3 => fused::<3>(pr, pi, rr, ri, kr, ki, out),
+            4 => fused::<4>(pr, pi, rr, ri, kr, ki, out),
+            5 => fused::<5>(pr, pi, rr, ri, kr, ki, out),
+            6 => fused::<6>(pr, pi, rr, ri, kr, ki, out),
+            7 => fused::<7>(pr, pi, rr, ri, kr, ki, out),
+            _ => fused::<8>(pr, pi, rr, ri, kr, ki, &mut out[..8]),
+        }
+    }
+
+    /// `NB` blocks of 4 rows starting at row `r0`, all columns, kept in registers.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn plant_rows<const NB: usize>(
+        phi: &[f64],
+        gamma: &[f64],
+        x: &[f64],
+        u: [f64; 2],
+        np: usize,
+        r0: usize,
+        out: &mut [f64],
+    ) {
+        let n = out.len();
+        let (u0, u1) = (_mm256_set1_pd(u[0]), _mm256_set1_pd(u[1]));
+        let mut acc = [_mm256_setzero_pd(); NB];
+        // SAFETY (all loads): r0 + 4 NB ≤ np, gamma holds 2 np and phi n np values (checked
+        // by the caller).
+        for (k, a) in acc.iter_mut().enumerate() {
+            let r = r0 + k * 4;
+            unsafe {
+                *a = _mm256_add_pd(
+                    _mm256_mul_pd(_mm256_loadu_pd(gamma.as_ptr().add(r)), u0),
+                    _mm256_mul_pd(_mm256_loadu_pd(gamma.as_ptr().add(np + r)), u1),
+                );
+            }
+        }
+        for (j, &xj) in x[..n].iter().enumerate() {
+            let xv = _mm256_set1_pd(xj);
+            for (k, a) in acc.iter_mut().enumerate() {
+                let r = j * np + r0 + k * 4;
+                unsafe {
+                    *a = _mm256_add_pd(*a, _mm256_mul_pd(_mm256_loadu_pd(phi.as_ptr().add(r)), xv));
+                }
+            }
+        }
+        let mut buf = [[0.0f64; 4]; NB];
+        for (b, a) in buf.iter_mut().zip(acc) {
+            // SAFETY: `b` holds 4 doubles.
+            unsafe { _mm256_storeu_pd(b.as_mut_ptr(), a) };
+        }
+        let end = (r0 + NB * 4).min(n);
+        for (o, v) in out[r0..end].iter_mut().zip(buf.as_flattened()) {
+            *o = *v;
+        }
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn plant_update(
+        phi: &[f64],
+        gamma: &[f64],
+        x: &[f64],
+        u: [f64; 2],
+        out: &mut [f64],
+    ) {
+        let np = padded(out.len());
+        let mut r0 = 0;
+        while r0 < np {
+            // np − r0 is a multiple of 8: 2, 4 or 6 (or more) blocks of 4.
+            match (np - r0) / 4 {
+                2 => plant_rows::<2>(phi, gamma, x, u, np, r0, out),
+                4 => plant_rows::<4>(phi, gamma, x, u, np, r0, out),
+                6 => plant_rows::<6>(phi, gamma, x, u, np, r0, out),
+                _ => plant_rows::<8>(phi, gamma, x, u, np, r0, out),
+            }
+            r0 += 8 * 4;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dispatch.
+
+/// [`re_dot`] with the implementation `isa` (the baseline if `isa` is not [`supported`]).
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn re_dot_on(isa: Isa, cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
+    re_dot_level(checked(isa), cr, ci, pr, pi)
+}
+
+#[inline]
+fn re_dot_level(level: u8, cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
+    match level {
+        // SAFETY: a level is used only when its features were detected at run time.
+        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        3 => unsafe { avx512::re_dot(cr, ci, pr, pi) },
+        #[cfg(target_arch = "x86_64")]
+        2 => unsafe { avx2::re_dot(cr, ci, pr, pi) },
+        _ => re_dot_base(cr, ci, pr, pi),
+    }
+}
+
+/// `Re Σ_i (cr_i + i ci_i)(pr_i + i pi_i)` in the fixed order (lengths: multiples of 8; a
+/// partial last block is ignored).
 #[inline]
 pub(crate) fn re_dot(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
-    match level() {
-        // SAFETY: level 2 is returned only when AVX2 and FMA were detected at run time.
+    re_dot_level(level(), cr, ci, pr, pi)
+}
+
+/// [`rotate`] with the implementation `isa` (the baseline if `isa` is not [`supported`]).
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn rotate_on(isa: Isa, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+    rotate_level(checked(isa), pr, pi, rr, ri)
+}
+
+#[inline]
+fn rotate_level(level: u8, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
+    match level {
+        // SAFETY: see `re_dot_level`.
+        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        3 => unsafe { avx512::rotate(pr, pi, rr, ri) },
         #[cfg(target_arch = "x86_64")]
-        2 => unsafe { re_dot_avx2(cr, ci, pr, pi) },
-        _ => re_dot_body(cr, ci, pr, pi),
+        2 => unsafe { avx2::rotate(pr, pi, rr, ri) },
+        _ => rotate_base(pr, pi, rr, ri),
     }
 }
 
-/// Advance unit phasors `p ← p·r` (lengths: multiples of 8).
+/// Advance unit phasors `p ← p·r` (lengths: multiples of 8; the shortest slice's length is
+/// rotated).
 #[inline]
 pub(crate) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
-    match level() {
-        // SAFETY: see `re_dot`.
+    rotate_level(level(), pr, pi, rr, ri)
+}
+
+/// [`advance_eval`] with the implementation `isa` (the baseline if `isa` is not
+/// [`supported`]).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+#[allow(dead_code)]
+pub(crate) fn advance_eval_on(
+    isa: Isa,
+    pr: &mut [f64],
+    pi: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    packed_re: &[f64],
+    packed_im: &[f64],
+    out: &mut [f64],
+) {
+    advance_eval_level(checked(isa), pr, pi, rr, ri, packed_re, packed_im, out)
+}
+
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn advance_eval_level(
+    level: u8,
+    pr: &mut [f64],
+    pi: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    packed_re: &[f64],
+    packed_im: &[f64],
+    out: &mut [f64],
+) {
+    match level {
+        // SAFETY: see `re_dot_level`.
+        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        3 => unsafe { avx512::advance_eval(pr, pi, rr, ri, packed_re, packed_im, out) },
         #[cfg(target_arch = "x86_64")]
-        2 => unsafe { rotate_avx2(pr, pi, rr, ri) },
-        _ => rotate_body(pr, pi, rr, ri),
+        2 => unsafe { avx2::advance_eval(pr, pi, rr, ri, packed_re, packed_im, out) },
+        _ => advance_eval_base(pr, pi, rr, ri, packed_re, packed_im, out),
     }
 }
 
-/// Advance the phasors and evaluate up to 8 packed channels at the new phasors into `out`
-/// (bitwise equal to [`rotate`] followed by [`re_dot`] on each channel).
+/// Advance the phasors and evaluate up to 8 packed channels (see [`pack`]) at the new phasors
+/// into `out` (bitwise equal to [`rotate`] followed by [`re_dot`] on each channel; with more
+/// than 8 outputs only the first 8 are written).
 #[inline]
 pub(crate) fn advance_eval(
     pr: &mut [f64],
@@ -202,15 +807,11 @@ pub(crate) fn advance_eval(
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    match level() {
-        // SAFETY: see `re_dot`.
-        #[cfg(target_arch = "x86_64")]
-        2 => unsafe { advance_eval_avx2(pr, pi, rr, ri, packed_re, packed_im, out) },
-        _ => advance_eval_body(pr, pi, rr, ri, packed_re, packed_im, out),
-    }
+    advance_eval_level(level(), pr, pi, rr, ri, packed_re, packed_im, out)
 }
 
-/// Pack channels (each a slice of padded length) block-wise for [`advance_eval`].
+/// Pack channels (each a slice of padded length) block-wise for [`advance_eval`]: per block of
+/// 8 components, the 8 coefficients of channel 0, then of channel 1, ...
 pub(crate) fn pack(channels: &[&[f64]]) -> Vec<f64> {
     let m = channels.len();
     let n = channels.first().map_or(0, |c| c.len());
@@ -224,41 +825,64 @@ pub(crate) fn pack(channels: &[&[f64]]) -> Vec<f64> {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn data(n: usize, s: f64) -> Vec<f64> {
-        (0..n).map(|i| ((i as f64 + 1.0) * s).sin()).collect()
+/// A column-major matrix of `nrows` rows (`m.len() / nrows` columns) with every column
+/// zero-padded to [`padded`]`(nrows)` rows: the layout of Φ and Γ for [`plant_update`].
+pub(crate) fn pad_columns(m: &[f64], nrows: usize) -> Vec<f64> {
+    let np = padded(nrows);
+    let ncols = m.len().checked_div(nrows).unwrap_or(0);
+    let mut out = vec![0.0; ncols * np];
+    for (dst, src) in out.chunks_exact_mut(np).zip(m.chunks_exact(nrows)) {
+        dst[..nrows].copy_from_slice(src);
     }
+    out
+}
 
-    #[test]
-    fn fused_equals_separate_bitwise_at_every_level() {
-        let n = 24;
-        let (rr, ri) = (data(n, 0.7), data(n, 1.3));
-        let (p0r, p0i) = (data(n, 0.2), data(n, 0.9));
-        let chans: Vec<(Vec<f64>, Vec<f64>)> = (0..5)
-            .map(|c| (data(n, 0.1 + c as f64), data(n, 2.0 + c as f64)))
-            .collect();
-        let pre = pack(&chans.iter().map(|c| c.0.as_slice()).collect::<Vec<_>>());
-        let pim = pack(&chans.iter().map(|c| c.1.as_slice()).collect::<Vec<_>>());
-        let (mut ar, mut ai) = (p0r.clone(), p0i.clone());
-        let mut out = vec![0.0; 5];
-        advance_eval(&mut ar, &mut ai, &rr, &ri, &pre, &pim, &mut out);
-        let (mut br, mut bi) = (p0r.clone(), p0i.clone());
-        rotate_body(&mut br, &mut bi, &rr, &ri);
-        for (k, c) in chans.iter().enumerate() {
-            let want = re_dot_body(&c.0, &c.1, &br, &bi);
-            assert_eq!(out[k].to_bits(), want.to_bits());
-            assert_eq!(re_dot(&c.0, &c.1, &br, &bi).to_bits(), want.to_bits());
-        }
-        for i in 0..n {
-            assert_eq!(ar[i].to_bits(), br[i].to_bits());
-            assert_eq!(ai[i].to_bits(), bi[i].to_bits());
-        }
-        let direct: f64 = (0..n)
-            .map(|i| chans[0].0[i] * br[i] - chans[0].1[i] * bi[i])
-            .sum();
-        assert!((out[0] - direct).abs() < 1e-13);
+#[inline]
+fn plant_update_level(
+    level: u8,
+    phi: &[f64],
+    gamma: &[f64],
+    x: &[f64],
+    u: [f64; 2],
+    out: &mut [f64],
+) {
+    let n = out.len();
+    let np = padded(n);
+    assert!(
+        phi.len() >= n * np && gamma.len() >= 2 * np && x.len() >= n,
+        "plant_update: Φ, Γ or x shorter than the padded layout of {n} states"
+    );
+    match level {
+        // SAFETY: see `re_dot_level`; the lengths were checked above.
+        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        3 => unsafe { avx512::plant_update(phi, gamma, x, u, out) },
+        #[cfg(target_arch = "x86_64")]
+        2 => unsafe { avx2::plant_update(phi, gamma, x, u, out) },
+        _ => plant_update_base(phi, gamma, x, u, out),
     }
+}
+
+/// [`plant_update`] with the implementation `isa` (the baseline if `isa` is not
+/// [`supported`]).
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn plant_update_on(
+    isa: Isa,
+    phi: &[f64],
+    gamma: &[f64],
+    x: &[f64],
+    u: [f64; 2],
+    out: &mut [f64],
+) {
+    plant_update_level(checked(isa), phi, gamma, x, u, out)
+}
+
+/// The homogeneous plant update `out ← Φ x + Γ u` of `n = out.len()` states, with Φ (n
+/// columns) and Γ (2 columns) in the [`pad_columns`] layout and `x` of length ≥ n. Row `i`
+/// is summed as `(γ_i0 u_0 + γ_i1 u_1) + φ_i0 x_0 + φ_i1 x_1 + …`, left to right, every
+/// product and sum rounded (no FMA), on every instruction set. Panics if Φ, Γ or x is
+/// shorter than that layout.
+#[inline]
+pub(crate) fn plant_update(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &mut [f64]) {
+    plant_update_level(level(), phi, gamma, x, u, out)
 }

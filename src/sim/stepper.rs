@@ -530,9 +530,9 @@ pub struct ExactStepper {
     h: f64,
     k: u64,
     ramp_steps: u64,
-    /// Φ, column-major (nalgebra's storage order).
+    /// Φ, column-major, columns zero-padded to `kernel::padded(n)` rows.
     phi: Vec<f64>,
-    /// Γ, column-major (2 columns of n).
+    /// Γ, column-major (2 columns), padded like Φ.
     gamma: Vec<f64>,
     c: Vec<f64>,
     d: Vec<f64>,
@@ -605,8 +605,8 @@ impl ExactStepper {
             h: h_s,
             k: 0,
             ramp_steps,
-            phi: phi.as_slice().to_vec(),
-            gamma: gamma.as_slice().to_vec(),
+            phi: kernel::pad_columns(phi.as_slice(), n),
+            gamma: kernel::pad_columns(gamma.as_slice(), n),
             c: row_major(&plant.c),
             d: row_major(&plant.d),
             xh: vec![0.0; n],
@@ -670,17 +670,14 @@ impl Stepper for ExactStepper {
     fn step(&mut self, u: &[f64]) {
         let n = self.n;
         let (u0, u1) = (u[0], u[1]);
-        // x_h ← Φ x_h + Γ u as column AXPYs (column-major Φ): independent lanes, vectorisable,
-        // fixed order.
-        let (g0, g1) = self.gamma.split_at(n);
-        for ((o, a), b) in self.scratch.iter_mut().zip(g0).zip(g1) {
-            *o = a * u0 + b * u1;
-        }
-        for (col, &xj) in self.phi.chunks_exact(n).zip(&self.xh) {
-            for (o, a) in self.scratch.iter_mut().zip(col) {
-                *o += a * xj;
-            }
-        }
+        // x_h ← Φ x_h + Γ u (padded column-major Φ, Γ; fixed order on every ISA).
+        kernel::plant_update(
+            &self.phi,
+            &self.gamma,
+            &self.xh,
+            [u0, u1],
+            &mut self.scratch,
+        );
         std::mem::swap(&mut self.xh, &mut self.scratch);
         self.refresh_cx();
         if self.k < self.ramp_steps {

@@ -1,0 +1,178 @@
+//! Criterion micro-benchmarks of the wave-bank kernels (`src/sim/kernel.rs`, compiled into
+//! this bench from its source file, since the module is private to the crate): one call of
+//! `advance_eval` on 200 components with M = 1, 2, 4, 6, 8 tracked channels, `rotate` alone,
+//! `re_dot`, and the plant update `x ← Φ x + Γ u` of a 14-state plant, at the level chosen
+//! at run time (`dispatch/…`). Run: `cargo bench --bench kernel`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use ridecontrol::rng::Rng;
+use std::hint::black_box;
+
+#[allow(dead_code)]
+#[path = "../src/sim/kernel.rs"]
+mod kernel;
+
+const COMPONENTS: usize = 200;
+
+/// Unit phasors and rotations of `n` components (padded), and `m` channels of coefficients.
+struct Data {
+    pr: Vec<f64>,
+    pi: Vec<f64>,
+    rr: Vec<f64>,
+    ri: Vec<f64>,
+    ch_re: Vec<Vec<f64>>,
+    ch_im: Vec<Vec<f64>>,
+}
+
+fn data(n: usize, m: usize, seed: u64) -> Data {
+    let np = kernel::padded(n);
+    let mut rng = Rng::new(seed);
+    let mut d = Data {
+        pr: vec![0.0; np],
+        pi: vec![0.0; np],
+        rr: vec![0.0; np],
+        ri: vec![0.0; np],
+        ch_re: vec![vec![0.0; np]; m],
+        ch_im: vec![vec![0.0; np]; m],
+    };
+    for i in 0..n {
+        let (a, w) = (
+            rng.uniform_in(0.0, std::f64::consts::TAU),
+            rng.uniform_in(0.001, 0.03),
+        );
+        (d.pr[i], d.pi[i]) = (a.cos(), a.sin());
+        (d.rr[i], d.ri[i]) = (w.cos(), w.sin());
+        for c in 0..m {
+            d.ch_re[c][i] = rng.normal();
+            d.ch_im[c][i] = rng.normal();
+        }
+    }
+    d
+}
+
+fn packed(d: &Data) -> (Vec<f64>, Vec<f64>) {
+    let re: Vec<&[f64]> = d.ch_re.iter().map(|v| v.as_slice()).collect();
+    let im: Vec<&[f64]> = d.ch_im.iter().map(|v| v.as_slice()).collect();
+    (kernel::pack(&re), kernel::pack(&im))
+}
+
+/// The kernels through their run-time dispatch (the API the stepper calls).
+fn bench_dispatch(c: &mut Criterion) {
+    let mut g = c.benchmark_group("dispatch");
+    for m in [1usize, 2, 4, 6, 8] {
+        let mut d = data(COMPONENTS, m, 7);
+        let (kre, kim) = packed(&d);
+        let mut out = vec![0.0; m];
+        g.bench_function(format!("advance_eval_200_m{m}"), |b| {
+            b.iter(|| {
+                kernel::advance_eval(&mut d.pr, &mut d.pi, &d.rr, &d.ri, &kre, &kim, &mut out);
+                black_box(&out);
+            })
+        });
+    }
+    let mut d = data(COMPONENTS, 1, 8);
+    g.bench_function("rotate_200", |b| {
+        b.iter(|| {
+            kernel::rotate(&mut d.pr, &mut d.pi, &d.rr, &d.ri);
+            black_box(&d.pr);
+        })
+    });
+    g.bench_function("re_dot_200", |b| {
+        b.iter(|| {
+            black_box(kernel::re_dot(
+                black_box(&d.ch_re[0]),
+                &d.ch_im[0],
+                &d.pr,
+                &d.pi,
+            ))
+        })
+    });
+    g.finish();
+}
+
+/// Every implementation this machine supports, side by side (`isa/<Isa>/…`), and the plant
+/// update of a 14-state plant (the fluid-memory plant's size) against the column-AXPY loop the
+/// stepper used before (`plant_update_14/column_axpy_old`).
+fn bench_isa(c: &mut Criterion) {
+    let mut g = c.benchmark_group("isa");
+    for isa in kernel::Isa::ALL {
+        if !kernel::supported(isa) {
+            continue;
+        }
+        for m in [1usize, 2, 4, 6, 8] {
+            let mut d = data(COMPONENTS, m, 7);
+            let (kre, kim) = packed(&d);
+            let mut out = vec![0.0; m];
+            g.bench_function(format!("{isa:?}/advance_eval_200_m{m}"), |b| {
+                b.iter(|| {
+                    kernel::advance_eval_on(
+                        isa, &mut d.pr, &mut d.pi, &d.rr, &d.ri, &kre, &kim, &mut out,
+                    );
+                    black_box(&out);
+                })
+            });
+        }
+        let mut d = data(COMPONENTS, 1, 8);
+        g.bench_function(format!("{isa:?}/rotate_200"), |b| {
+            b.iter(|| {
+                kernel::rotate_on(isa, &mut d.pr, &mut d.pi, &d.rr, &d.ri);
+                black_box(&d.pr);
+            })
+        });
+        g.bench_function(format!("{isa:?}/re_dot_200"), |b| {
+            b.iter(|| {
+                black_box(kernel::re_dot_on(
+                    isa,
+                    black_box(&d.ch_re[0]),
+                    &d.ch_im[0],
+                    &d.pr,
+                    &d.pi,
+                ))
+            })
+        });
+    }
+    g.finish();
+
+    let n = 14;
+    let mut rng = Rng::new(9);
+    // A contraction, so that repeated updates stay finite.
+    let phi: Vec<f64> = (0..n * n)
+        .map(|_| rng.uniform_in(-1.0, 1.0) / n as f64)
+        .collect();
+    let gamma: Vec<f64> = (0..2 * n).map(|_| rng.normal()).collect();
+    let (pp, pg) = (kernel::pad_columns(&phi, n), kernel::pad_columns(&gamma, n));
+    let u = [0.3, -0.2];
+    let mut g = c.benchmark_group("plant_update_14");
+    let (mut x, mut s) = (vec![0.1; n], vec![0.0; n]);
+    g.bench_function("column_axpy_old", |b| {
+        b.iter(|| {
+            let (g0, g1) = gamma.split_at(n);
+            for ((o, a), b) in s.iter_mut().zip(g0).zip(g1) {
+                *o = a * u[0] + b * u[1];
+            }
+            for (col, &xj) in phi.chunks_exact(n).zip(&x) {
+                for (o, a) in s.iter_mut().zip(col) {
+                    *o += a * xj;
+                }
+            }
+            std::mem::swap(&mut x, &mut s);
+            black_box(&x);
+        })
+    });
+    for isa in kernel::Isa::ALL {
+        if !kernel::supported(isa) {
+            continue;
+        }
+        g.bench_function(format!("{isa:?}"), |b| {
+            b.iter(|| {
+                kernel::plant_update_on(isa, &pp, &pg, &x, u, &mut s);
+                std::mem::swap(&mut x, &mut s);
+                black_box(&x);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_dispatch, bench_isa);
+criterion_main!(benches);

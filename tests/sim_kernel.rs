@@ -1,0 +1,261 @@
+//! Bitwise equality of every implementation of the wave-bank and plant-update kernels
+//! (`src/sim/kernel.rs`, compiled into this test from its source file since the module is
+//! private to the crate): baseline, AVX2 and AVX-512 give the same bits on random inputs, for
+//! every channel count M = 0..=9 and component counts that are and are not multiples of 8;
+//! the fused kernel equals rotate-then-dot; the plant update equals the column-AXPY loop it
+//! replaced; known answers against plain sums.
+
+#[allow(dead_code)]
+#[path = "../src/sim/kernel.rs"]
+mod kernel;
+
+use kernel::Isa;
+use ridecontrol::rng::Rng;
+
+/// Values spread over six decades with both signs, so a different rounding order shows.
+fn values(rng: &mut Rng, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|_| rng.normal() * 10f64.powf(rng.uniform_in(-3.0, 3.0)))
+        .collect()
+}
+
+/// Unit phasors and rotations of `n` components, zero-padded to a multiple of 8.
+fn phasors(rng: &mut Rng, n: usize) -> [Vec<f64>; 4] {
+    let np = kernel::padded(n);
+    let [mut pr, mut pi, mut rr, mut ri] =
+        [vec![0.0; np], vec![0.0; np], vec![0.0; np], vec![0.0; np]];
+    for i in 0..n {
+        let (a, w) = (rng.uniform_in(0.0, 6.3), rng.uniform_in(-0.3, 0.3));
+        (pr[i], pi[i], rr[i], ri[i]) = (a.cos(), a.sin(), w.cos(), w.sin());
+    }
+    [pr, pi, rr, ri]
+}
+
+fn padded_values(rng: &mut Rng, n: usize) -> Vec<f64> {
+    let mut v = values(rng, n);
+    v.resize(kernel::padded(n), 0.0);
+    v
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// The implementations this machine runs; on x86-64 the detection must agree with the CPU's
+/// flags, so that the AVX paths are really exercised where they exist.
+fn isas() -> Vec<Isa> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // AVX-512 only in builds with the cargo feature `avx512`.
+        assert_eq!(
+            kernel::supported(Isa::Avx512),
+            cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f")
+        );
+        assert_eq!(
+            kernel::supported(Isa::Avx2),
+            std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+                || kernel::supported(Isa::Avx512)
+        );
+    }
+    let v: Vec<Isa> = Isa::ALL
+        .into_iter()
+        .filter(|&i| kernel::supported(i))
+        .collect();
+    eprintln!(
+        "kernel implementations tested: {v:?}, active {:?}",
+        kernel::active_isa()
+    );
+    assert_eq!(kernel::active_isa(), *v.last().expect("baseline"));
+    v
+}
+
+const COUNTS: [usize; 9] = [1, 5, 8, 13, 16, 31, 200, 203, 600];
+
+#[test]
+fn advance_eval_is_bitwise_equal_on_every_isa_and_equals_rotate_then_dot() {
+    let isas = isas();
+    let mut rng = Rng::new(31);
+    for &n in &COUNTS {
+        for m in 0..=9usize {
+            let [pr, pi, rr, ri] = phasors(&mut rng, n);
+            let chans: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
+                .map(|_| (padded_values(&mut rng, n), padded_values(&mut rng, n)))
+                .collect();
+            // At most 8 channels are packed; m = 9 checks that a longer `out` gets 8 values.
+            let re: Vec<&[f64]> = chans.iter().take(8).map(|c| c.0.as_slice()).collect();
+            let im: Vec<&[f64]> = chans.iter().take(8).map(|c| c.1.as_slice()).collect();
+            let (kre, kim) = (kernel::pack(&re), kernel::pack(&im));
+            // Reference: baseline rotate, then baseline re_dot per channel (at most 8).
+            let (mut br, mut bi) = (pr.clone(), pi.clone());
+            kernel::rotate_on(Isa::Baseline, &mut br, &mut bi, &rr, &ri);
+            let want: Vec<f64> = chans
+                .iter()
+                .take(8)
+                .map(|c| kernel::re_dot_on(Isa::Baseline, &c.0, &c.1, &br, &bi))
+                .collect();
+            for &isa in &isas {
+                let (mut ar, mut ai) = (pr.clone(), pi.clone());
+                let mut out = vec![f64::NAN; m];
+                kernel::advance_eval_on(isa, &mut ar, &mut ai, &rr, &ri, &kre, &kim, &mut out);
+                assert_eq!(bits(&ar), bits(&br), "{isa:?} n {n} m {m}: re phasors");
+                assert_eq!(bits(&ai), bits(&bi), "{isa:?} n {n} m {m}: im phasors");
+                assert_eq!(bits(&out[..m.min(8)]), bits(&want), "{isa:?} n {n} m {m}");
+                if m > 8 {
+                    assert!(out[8].is_nan(), "only 8 channels are written");
+                }
+                for (c, w) in chans.iter().zip(&want) {
+                    let d = kernel::re_dot_on(isa, &c.0, &c.1, &br, &bi);
+                    assert_eq!(d.to_bits(), w.to_bits(), "{isa:?} re_dot n {n}");
+                }
+            }
+            // The dispatching entry points are one of the above.
+            let (mut dr, mut di) = (pr.clone(), pi.clone());
+            let mut out = vec![0.0; m];
+            kernel::advance_eval(&mut dr, &mut di, &rr, &ri, &kre, &kim, &mut out);
+            assert_eq!(bits(&out[..m.min(8)]), bits(&want));
+            assert_eq!(bits(&dr), bits(&br));
+        }
+    }
+}
+
+#[test]
+fn rotate_is_bitwise_equal_on_every_isa_including_unpadded_tails() {
+    let isas = isas();
+    let mut rng = Rng::new(32);
+    for n in [0usize, 1, 3, 7, 8, 9, 12, 15, 16, 17, 199, 200, 203] {
+        // Unpadded slices: the tail is rotated too, by every implementation.
+        let pr = values(&mut rng, n);
+        let pi = values(&mut rng, n);
+        let rr = values(&mut rng, n);
+        let ri = values(&mut rng, n);
+        let (mut wr, mut wi) = (pr.clone(), pi.clone());
+        kernel::rotate_on(Isa::Baseline, &mut wr, &mut wi, &rr, &ri);
+        for i in 0..n {
+            let (x, y, c, d) = (pr[i], pi[i], rr[i], ri[i]);
+            assert_eq!(wr[i].to_bits(), x.mul_add(c, -(y * d)).to_bits());
+            assert_eq!(wi[i].to_bits(), x.mul_add(d, y * c).to_bits());
+        }
+        for &isa in &isas {
+            let (mut ar, mut ai) = (pr.clone(), pi.clone());
+            kernel::rotate_on(isa, &mut ar, &mut ai, &rr, &ri);
+            assert_eq!(bits(&ar), bits(&wr), "{isa:?} n {n}");
+            assert_eq!(bits(&ai), bits(&wi), "{isa:?} n {n}");
+        }
+    }
+}
+
+#[test]
+fn re_dot_follows_the_documented_order_and_the_bit_test_discriminates() {
+    let isas = isas();
+    let mut rng = Rng::new(33);
+    let mut unfused_differs = 0;
+    for _ in 0..50 {
+        let n = 200;
+        let (cr, ci, pr, pi) = (
+            values(&mut rng, n),
+            values(&mut rng, n),
+            values(&mut rng, n),
+            values(&mut rng, n),
+        );
+        // The documented order, written out.
+        let mut acc = [0.0f64; 8];
+        let mut plain = [0.0f64; 8];
+        for i in 0..n {
+            let l = i % 8;
+            acc[l] = cr[i].mul_add(pr[i], acc[l]);
+            acc[l] = (-ci[i]).mul_add(pi[i], acc[l]);
+            plain[l] = plain[l] + cr[i] * pr[i] - ci[i] * pi[i];
+        }
+        let comb = |a: &[f64; 8]| ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+        let want = comb(&acc);
+        for &isa in &isas {
+            assert_eq!(
+                kernel::re_dot_on(isa, &cr, &ci, &pr, &pi).to_bits(),
+                want.to_bits()
+            );
+        }
+        if comb(&plain).to_bits() != want.to_bits() {
+            unfused_differs += 1;
+        }
+        let direct: f64 = (0..n).map(|i| cr[i] * pr[i] - ci[i] * pi[i]).sum();
+        let scale: f64 = (0..n)
+            .map(|i| (cr[i] * pr[i]).abs() + (ci[i] * pi[i]).abs())
+            .sum();
+        approx::assert_relative_eq!(want, direct, epsilon = 1e-13 * scale);
+    }
+    // Inputs over six decades: unfused products give other bits in about half of the draws
+    // (23 of 50 with this seed), so the bitwise assertions would catch a changed order.
+    assert!(unfused_differs > 10, "only {unfused_differs} of 50 differ");
+}
+
+/// The plant update as the stepper wrote it before the kernel (column AXPYs on unpadded
+/// column-major Φ, Γ): the bits the kernel must keep.
+fn column_axpy(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], n: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n];
+    let (g0, g1) = gamma.split_at(n);
+    for ((o, a), b) in out.iter_mut().zip(g0).zip(g1) {
+        *o = a * u[0] + b * u[1];
+    }
+    for (col, &xj) in phi.chunks_exact(n).zip(x) {
+        for (o, a) in out.iter_mut().zip(col) {
+            *o += a * xj;
+        }
+    }
+    out
+}
+
+#[test]
+fn plant_update_keeps_the_column_axpy_bits_on_every_isa() {
+    let isas = isas();
+    let mut rng = Rng::new(34);
+    for n in (1..=41).chain([64, 70]) {
+        for _ in 0..3 {
+            let phi = values(&mut rng, n * n);
+            let gamma = values(&mut rng, 2 * n);
+            let x = values(&mut rng, n);
+            let u = [rng.normal() * 1e4, rng.normal() * 1e5];
+            let want = column_axpy(&phi, &gamma, &x, u, n);
+            let (pp, pg) = (kernel::pad_columns(&phi, n), kernel::pad_columns(&gamma, n));
+            assert_eq!(pp.len(), n * kernel::padded(n));
+            for &isa in &isas {
+                let mut out = vec![f64::NAN; n];
+                kernel::plant_update_on(isa, &pp, &pg, &x, u, &mut out);
+                assert_eq!(bits(&out), bits(&want), "{isa:?} n {n}");
+            }
+            let mut out = vec![0.0; n];
+            kernel::plant_update(&pp, &pg, &x, u, &mut out);
+            assert_eq!(bits(&out), bits(&want));
+            // Known answer: Φ x + Γ u by nalgebra.
+            let m = nalgebra::DMatrix::from_column_slice(n, n, &phi);
+            let g = nalgebra::DMatrix::from_column_slice(n, 2, &gamma);
+            let r = &m * nalgebra::DVector::from_column_slice(&x)
+                + &g * nalgebra::DVector::from_column_slice(&u);
+            for i in 0..n {
+                let scale: f64 = (0..n).map(|j| (phi[j * n + i] * x[j]).abs()).sum::<f64>()
+                    + (gamma[i] * u[0]).abs()
+                    + (gamma[n + i] * u[1]).abs();
+                approx::assert_abs_diff_eq!(out[i], r[i], epsilon = 1e-13 * scale);
+            }
+        }
+    }
+}
+
+#[test]
+fn plant_update_and_pack_layouts() {
+    // pad_columns: columns of 3 rows padded to 8 with zeros.
+    let m = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let p = kernel::pad_columns(&m, 3);
+    assert_eq!(p.len(), 16);
+    assert_eq!(&p[..3], &[1.0, 2.0, 3.0]);
+    assert_eq!(&p[8..11], &[4.0, 5.0, 6.0]);
+    assert!(p[3..8].iter().chain(&p[11..]).all(|&v| v == 0.0));
+    // pack: block b, channel c at (b M + c) 8.
+    let a: Vec<f64> = (0..16).map(|i| i as f64).collect();
+    let b: Vec<f64> = (0..16).map(|i| 100.0 + i as f64).collect();
+    let k = kernel::pack(&[&a, &b]);
+    assert_eq!(&k[..8], &a[..8]);
+    assert_eq!(&k[8..16], &b[..8]);
+    assert_eq!(&k[16..24], &a[8..]);
+    assert_eq!(&k[24..], &b[8..]);
+}

@@ -15,25 +15,26 @@ mod kernel;
 const COMPONENTS: usize = 200;
 
 /// Unit phasors and rotations of `n` components (padded), and `m` channels of coefficients.
+/// All arrays 64-byte aligned, as the stepper's banks hold them.
 struct Data {
-    pr: Vec<f64>,
-    pi: Vec<f64>,
-    rr: Vec<f64>,
-    ri: Vec<f64>,
-    ch_re: Vec<Vec<f64>>,
-    ch_im: Vec<Vec<f64>>,
+    pr: kernel::AlignedVec,
+    pi: kernel::AlignedVec,
+    rr: kernel::AlignedVec,
+    ri: kernel::AlignedVec,
+    ch_re: Vec<kernel::AlignedVec>,
+    ch_im: Vec<kernel::AlignedVec>,
 }
 
 fn data(n: usize, m: usize, seed: u64) -> Data {
     let np = kernel::padded(n);
     let mut rng = Rng::new(seed);
     let mut d = Data {
-        pr: vec![0.0; np],
-        pi: vec![0.0; np],
-        rr: vec![0.0; np],
-        ri: vec![0.0; np],
-        ch_re: vec![vec![0.0; np]; m],
-        ch_im: vec![vec![0.0; np]; m],
+        pr: kernel::AlignedVec::zeros(np),
+        pi: kernel::AlignedVec::zeros(np),
+        rr: kernel::AlignedVec::zeros(np),
+        ri: kernel::AlignedVec::zeros(np),
+        ch_re: vec![kernel::AlignedVec::zeros(np); m],
+        ch_im: vec![kernel::AlignedVec::zeros(np); m],
     };
     for i in 0..n {
         let (a, w) = (
@@ -50,10 +51,10 @@ fn data(n: usize, m: usize, seed: u64) -> Data {
     d
 }
 
-fn packed(d: &Data) -> (Vec<f64>, Vec<f64>) {
-    let re: Vec<&[f64]> = d.ch_re.iter().map(|v| v.as_slice()).collect();
-    let im: Vec<&[f64]> = d.ch_im.iter().map(|v| v.as_slice()).collect();
-    (kernel::pack(&re), kernel::pack(&im))
+fn packed(d: &Data) -> (kernel::AlignedVec, kernel::AlignedVec) {
+    let re: Vec<&[f64]> = d.ch_re.iter().map(|v| &v[..]).collect();
+    let im: Vec<&[f64]> = d.ch_im.iter().map(|v| &v[..]).collect();
+    (kernel::pack(&re).into(), kernel::pack(&im).into())
 }
 
 /// The kernels through their run-time dispatch (the API the stepper calls).

@@ -259,3 +259,24 @@ fn plant_update_and_pack_layouts() {
     assert_eq!(&k[16..24], &a[8..]);
     assert_eq!(&k[24..], &b[8..]);
 }
+
+#[test]
+fn aligned_vec_starts_on_a_cache_line_and_derefs_to_its_length() {
+    for len in [0usize, 1, 7, 8, 9, 200, 4803] {
+        let v: Vec<f64> = (0..len).map(|i| i as f64 * 0.5).collect();
+        let mut a = kernel::AlignedVec::from(v.as_slice());
+        assert_eq!(a.len(), len);
+        assert_eq!(&a[..], &v[..]);
+        if len > 0 {
+            assert_eq!(a.as_ptr() as usize % 64, 0, "len {len}");
+        }
+        a.iter_mut().for_each(|x| *x += 1.0);
+        let b = a.clone();
+        if len > 0 {
+            assert_eq!(b.as_ptr() as usize % 64, 0, "clone, len {len}");
+        }
+        assert!(b.iter().zip(&v).all(|(x, y)| (x - y - 1.0).abs() < 1e-15));
+        let z = kernel::AlignedVec::zeros(len);
+        assert!(z.len() == len && z.iter().all(|x| x.to_bits() == 0));
+    }
+}

@@ -56,6 +56,61 @@ pub(crate) fn padded(n: usize) -> usize {
     n.div_ceil(LANES) * LANES
 }
 
+/// One block of [`LANES`] values on a 64-byte boundary (a cache line, an AVX-512 register).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(64))]
+struct Block([f64; LANES]);
+
+/// A zero-padded array of `f64` whose start is 64-byte aligned, so that no block of 8 of a
+/// padded array straddles two cache lines (unaligned, every 512-bit and half of the 256-bit
+/// loads and stores of the kernels do: 1.2-1.5 × slower). Derefs to `[f64]` of the length it
+/// was made with.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct AlignedVec {
+    blocks: Vec<Block>,
+    len: usize,
+}
+
+impl AlignedVec {
+    /// `len` zeros.
+    pub(crate) fn zeros(len: usize) -> Self {
+        Self {
+            blocks: vec![Block::default(); len.div_ceil(LANES)],
+            len,
+        }
+    }
+}
+
+impl From<&[f64]> for AlignedVec {
+    fn from(v: &[f64]) -> Self {
+        let mut a = Self::zeros(v.len());
+        a.copy_from_slice(v);
+        a
+    }
+}
+
+impl From<Vec<f64>> for AlignedVec {
+    fn from(v: Vec<f64>) -> Self {
+        Self::from(v.as_slice())
+    }
+}
+
+impl std::ops::Deref for AlignedVec {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        // SAFETY: `Block` is `repr(C)` around `[f64; 8]` with size 64 = 8 × 8 bytes (no
+        // padding), so the blocks are `8 × blocks.len() ≥ len` contiguous initialised f64.
+        unsafe { std::slice::from_raw_parts(self.blocks.as_ptr().cast::<f64>(), self.len) }
+    }
+}
+
+impl std::ops::DerefMut for AlignedVec {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        // SAFETY: as in `deref`, and `&mut self` makes the borrow unique.
+        unsafe { std::slice::from_raw_parts_mut(self.blocks.as_mut_ptr().cast::<f64>(), self.len) }
+    }
+}
+
 /// An implementation of the kernels (all give the same bits).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[allow(dead_code)]

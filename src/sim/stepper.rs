@@ -294,7 +294,7 @@ fn rotate_plain(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
 }
 
 /// A bank of sinusoids with per-channel complex coefficients (struct of arrays, zero-padded
-/// to a multiple of [`kernel::LANES`] components), and up to 8 tracked output channels whose
+/// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked output channels whose
 /// values are evaluated in the same pass as the phasor rotation.
 #[derive(Debug, Clone)]
 struct Bank {
@@ -303,22 +303,22 @@ struct Bank {
     /// Padded length of every component array.
     ncp: usize,
     omega: Vec<f64>,
-    rot_re: Vec<f64>,
-    rot_im: Vec<f64>,
-    p_re: Vec<f64>,
-    p_im: Vec<f64>,
+    rot_re: kernel::AlignedVec,
+    rot_im: kernel::AlignedVec,
+    p_re: kernel::AlignedVec,
+    p_im: kernel::AlignedVec,
     /// State channels: n rows of `ncp` (row j contiguous).
-    x_re: Vec<f64>,
-    x_im: Vec<f64>,
+    x_re: kernel::AlignedVec,
+    x_im: kernel::AlignedVec,
     /// Output channels: p rows of `ncp`.
-    y_re: Vec<f64>,
-    y_im: Vec<f64>,
+    y_re: kernel::AlignedVec,
+    y_im: kernel::AlignedVec,
     /// Force channels: 2 rows of `ncp`.
-    f_re: Vec<f64>,
-    f_im: Vec<f64>,
+    f_re: kernel::AlignedVec,
+    f_im: kernel::AlignedVec,
     /// Tracked output channels packed for `kernel::advance_eval`.
-    packed_re: Vec<f64>,
-    packed_im: Vec<f64>,
+    packed_re: kernel::AlignedVec,
+    packed_im: kernel::AlignedVec,
     /// Values of the tracked channels at the current phasors.
     tracked: Vec<f64>,
 }
@@ -345,18 +345,18 @@ impl Bank {
             nc,
             ncp,
             omega: Vec::with_capacity(nc),
-            rot_re: vec![0.0; ncp],
-            rot_im: vec![0.0; ncp],
-            p_re: vec![0.0; ncp],
-            p_im: vec![0.0; ncp],
-            x_re: vec![0.0; n * ncp],
-            x_im: vec![0.0; n * ncp],
-            y_re: vec![0.0; p * ncp],
-            y_im: vec![0.0; p * ncp],
-            f_re: vec![0.0; 2 * ncp],
-            f_im: vec![0.0; 2 * ncp],
-            packed_re: Vec::new(),
-            packed_im: Vec::new(),
+            rot_re: kernel::AlignedVec::zeros(ncp),
+            rot_im: kernel::AlignedVec::zeros(ncp),
+            p_re: kernel::AlignedVec::zeros(ncp),
+            p_im: kernel::AlignedVec::zeros(ncp),
+            x_re: kernel::AlignedVec::zeros(n * ncp),
+            x_im: kernel::AlignedVec::zeros(n * ncp),
+            y_re: kernel::AlignedVec::zeros(p * ncp),
+            y_im: kernel::AlignedVec::zeros(p * ncp),
+            f_re: kernel::AlignedVec::zeros(2 * ncp),
+            f_im: kernel::AlignedVec::zeros(2 * ncp),
+            packed_re: kernel::AlignedVec::default(),
+            packed_im: kernel::AlignedVec::default(),
             tracked: Vec::new(),
         };
         let solver = ResponseSolver::new(plant);
@@ -399,8 +399,8 @@ impl Bank {
             .iter()
             .map(|&r| &self.y_im[r * ncp..(r + 1) * ncp])
             .collect();
-        self.packed_re = kernel::pack(&re);
-        self.packed_im = kernel::pack(&im);
+        self.packed_re = kernel::pack(&re).into();
+        self.packed_im = kernel::pack(&im).into();
         self.tracked = vec![0.0; rows.len()];
         self.refresh_tracked(rows);
     }

@@ -23,10 +23,12 @@
 //! speed, never the bits:
 //!
 //! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it;
-//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves; the fused
-//!   kernel runs the low and the high half as two passes over the blocks, so the M
-//!   accumulators of one half (at most 8 registers of the 16) stay in registers;
-//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes. Compiled only
+//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves; for M > 4
+//!   the fused kernel runs the low and the high half as two passes over the blocks, so the M
+//!   accumulators of one half (at most 8 registers of the 16) stay in registers, for M ≤ 4
+//!   both halves in one pass;
+//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes (the rotation
+//!   alone keeps the AVX2 body, faster on Zen 4). Compiled only
 //!   with the cargo feature `avx512` (its intrinsics need rustc 1.89, above the crate's MSRV);
 //!   on AMD Zen 4, which splits 512-bit operations into two 256-bit halves, it runs at the
 //!   speed of the AVX2 path, so the default build loses nothing on that machine.
@@ -357,33 +359,6 @@ mod avx512 {
         reduce(acc)
     }
 
-    /// Rotate the whole blocks; returns the number of values done.
-    #[target_feature(enable = "avx512f")]
-    fn rotate_blocks(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) -> usize {
-        let blocks = pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES;
-        for b in 0..blocks {
-            let o = b * LANES;
-            // SAFETY: o + 8 ≤ every length.
-            unsafe {
-                let (nr, ni) = rot(
-                    _mm512_loadu_pd(pr.as_ptr().add(o)),
-                    _mm512_loadu_pd(pi.as_ptr().add(o)),
-                    _mm512_loadu_pd(rr.as_ptr().add(o)),
-                    _mm512_loadu_pd(ri.as_ptr().add(o)),
-                );
-                _mm512_storeu_pd(pr.as_mut_ptr().add(o), nr);
-                _mm512_storeu_pd(pi.as_mut_ptr().add(o), ni);
-            }
-        }
-        blocks * LANES
-    }
-
-    #[target_feature(enable = "avx512f")]
-    pub(super) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
-        let done = rotate_blocks(pr, pi, rr, ri);
-        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
-    }
-
     /// The fused kernel for `M` channels: rotate a block, store it, accumulate every channel
     /// from the registers.
     #[inline]
@@ -438,7 +413,8 @@ mod avx512 {
         out: &mut [f64],
     ) {
         match out.len() {
-            0 => rotate(pr, pi, rr, ri),
+            // `avx512f` implies `avx2` and `fma`, so this call needs no `unsafe`.
+            0 => avx2::rotate(pr, pi, rr, ri),
             1 => fused::<1>(pr, pi, rr, ri, kr, ki, out),
             2 => fused::<2>(pr, pi, rr, ri, kr, ki, out),
             3 => fused::<3>(pr, pi, rr, ri, kr, ki, out),
@@ -640,6 +616,42 @@ mod avx2 {
         acc
     }
 
+    /// Both halves in one pass, for M ≤ 4 (2M accumulators fit the 16 registers): the low
+    /// and the high half's accumulator chains then run side by side, which matters when
+    /// their latency (2 FMAs per block) and not the throughput bounds the loop (M ≤ 2).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn fused_both<const M: usize>(
+        pr: &mut [f64],
+        pi: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        blocks: usize,
+    ) -> ([__m256d; M], [__m256d; M]) {
+        let mut lo = [_mm256_setzero_pd(); M];
+        let mut hi = [_mm256_setzero_pd(); M];
+        for b in 0..blocks {
+            let o = b * LANES;
+            let k = b * M * LANES;
+            // SAFETY: as in `fused_half`, for both halves.
+            unsafe {
+                let (lr, li) = rot_at(pr, pi, rr, ri, o);
+                let (hr, hi_) = rot_at(pr, pi, rr, ri, o + 4);
+                for ch in 0..M {
+                    let c = k + ch * LANES;
+                    let (a, b) = (kr.as_ptr().add(c), ki.as_ptr().add(c));
+                    lo[ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a), lr, lo[ch]);
+                    hi[ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), hr, hi[ch]);
+                    lo[ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(b), li, lo[ch]);
+                    hi[ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(b.add(4)), hi_, hi[ch]);
+                }
+            }
+        }
+        (lo, hi)
+    }
+
     #[inline]
     #[target_feature(enable = "avx2,fma")]
     fn fused<const M: usize>(
@@ -653,8 +665,14 @@ mod avx2 {
     ) {
         let blocks = (pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES)
             .min(kr.len().min(ki.len()) / (M * LANES));
-        let lo = fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 0);
-        let hi = fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 4);
+        let (lo, hi) = if M <= 4 {
+            fused_both::<M>(pr, pi, rr, ri, kr, ki, blocks)
+        } else {
+            (
+                fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 0),
+                fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 4),
+            )
+        };
         let done = blocks * LANES;
         rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
         for ((o, l), h) in out.iter_mut().zip(lo).zip(hi) {
@@ -794,10 +812,10 @@ pub(crate) fn rotate_on(isa: Isa, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri
 fn rotate_level(level: u8, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     match level {
         // SAFETY: see `re_dot_level`.
-        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
-        3 => unsafe { avx512::rotate(pr, pi, rr, ri) },
+        // The rotation alone has no AVX-512 body: the AVX2 one was faster on Zen 4 (116 vs
+        // 140 cycles for 200 components, 64-byte aligned), where 512-bit stores are split.
         #[cfg(target_arch = "x86_64")]
-        2 => unsafe { avx2::rotate(pr, pi, rr, ri) },
+        2 | 3 => unsafe { avx2::rotate(pr, pi, rr, ri) },
         _ => rotate_base(pr, pi, rr, ri),
     }
 }

@@ -294,8 +294,8 @@ fn rotate_plain(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
 }
 
 /// A bank of sinusoids with per-channel complex coefficients (struct of arrays, zero-padded
-/// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked output channels whose
-/// values are evaluated in the same pass as the phasor rotation.
+/// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked
+/// output channels whose values are evaluated in the same pass as the phasor rotation.
 #[derive(Debug, Clone)]
 struct Bank {
     /// Number of components.

@@ -294,8 +294,8 @@ fn rotate_plain(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
 }
 
 /// A bank of sinusoids with per-channel complex coefficients (struct of arrays, zero-padded
-/// to a multiple of [`kernel::LANES`] components), and up to 8 tracked output channels whose
-/// values are evaluated in the same pass as the phasor rotation.
+/// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked
+/// output channels whose values are evaluated in the same pass as the phasor rotation.
 #[derive(Debug, Clone)]
 struct Bank {
     /// Number of components.
@@ -303,22 +303,22 @@ struct Bank {
     /// Padded length of every component array.
     ncp: usize,
     omega: Vec<f64>,
-    rot_re: Vec<f64>,
-    rot_im: Vec<f64>,
-    p_re: Vec<f64>,
-    p_im: Vec<f64>,
+    rot_re: kernel::AlignedVec,
+    rot_im: kernel::AlignedVec,
+    p_re: kernel::AlignedVec,
+    p_im: kernel::AlignedVec,
     /// State channels: n rows of `ncp` (row j contiguous).
-    x_re: Vec<f64>,
-    x_im: Vec<f64>,
+    x_re: kernel::AlignedVec,
+    x_im: kernel::AlignedVec,
     /// Output channels: p rows of `ncp`.
-    y_re: Vec<f64>,
-    y_im: Vec<f64>,
+    y_re: kernel::AlignedVec,
+    y_im: kernel::AlignedVec,
     /// Force channels: 2 rows of `ncp`.
-    f_re: Vec<f64>,
-    f_im: Vec<f64>,
+    f_re: kernel::AlignedVec,
+    f_im: kernel::AlignedVec,
     /// Tracked output channels packed for `kernel::advance_eval`.
-    packed_re: Vec<f64>,
-    packed_im: Vec<f64>,
+    packed_re: kernel::AlignedVec,
+    packed_im: kernel::AlignedVec,
     /// Values of the tracked channels at the current phasors.
     tracked: Vec<f64>,
 }
@@ -345,18 +345,18 @@ impl Bank {
             nc,
             ncp,
             omega: Vec::with_capacity(nc),
-            rot_re: vec![0.0; ncp],
-            rot_im: vec![0.0; ncp],
-            p_re: vec![0.0; ncp],
-            p_im: vec![0.0; ncp],
-            x_re: vec![0.0; n * ncp],
-            x_im: vec![0.0; n * ncp],
-            y_re: vec![0.0; p * ncp],
-            y_im: vec![0.0; p * ncp],
-            f_re: vec![0.0; 2 * ncp],
-            f_im: vec![0.0; 2 * ncp],
-            packed_re: Vec::new(),
-            packed_im: Vec::new(),
+            rot_re: kernel::AlignedVec::zeros(ncp),
+            rot_im: kernel::AlignedVec::zeros(ncp),
+            p_re: kernel::AlignedVec::zeros(ncp),
+            p_im: kernel::AlignedVec::zeros(ncp),
+            x_re: kernel::AlignedVec::zeros(n * ncp),
+            x_im: kernel::AlignedVec::zeros(n * ncp),
+            y_re: kernel::AlignedVec::zeros(p * ncp),
+            y_im: kernel::AlignedVec::zeros(p * ncp),
+            f_re: kernel::AlignedVec::zeros(2 * ncp),
+            f_im: kernel::AlignedVec::zeros(2 * ncp),
+            packed_re: kernel::AlignedVec::default(),
+            packed_im: kernel::AlignedVec::default(),
             tracked: Vec::new(),
         };
         let solver = ResponseSolver::new(plant);
@@ -399,8 +399,8 @@ impl Bank {
             .iter()
             .map(|&r| &self.y_im[r * ncp..(r + 1) * ncp])
             .collect();
-        self.packed_re = kernel::pack(&re);
-        self.packed_im = kernel::pack(&im);
+        self.packed_re = kernel::pack(&re).into();
+        self.packed_im = kernel::pack(&im).into();
         self.tracked = vec![0.0; rows.len()];
         self.refresh_tracked(rows);
     }
@@ -530,9 +530,9 @@ pub struct ExactStepper {
     h: f64,
     k: u64,
     ramp_steps: u64,
-    /// Φ, column-major (nalgebra's storage order).
+    /// Φ, column-major, columns zero-padded to `kernel::padded(n)` rows.
     phi: Vec<f64>,
-    /// Γ, column-major (2 columns of n).
+    /// Γ, column-major (2 columns), padded like Φ.
     gamma: Vec<f64>,
     c: Vec<f64>,
     d: Vec<f64>,
@@ -605,8 +605,8 @@ impl ExactStepper {
             h: h_s,
             k: 0,
             ramp_steps,
-            phi: phi.as_slice().to_vec(),
-            gamma: gamma.as_slice().to_vec(),
+            phi: kernel::pad_columns(phi.as_slice(), n),
+            gamma: kernel::pad_columns(gamma.as_slice(), n),
             c: row_major(&plant.c),
             d: row_major(&plant.d),
             xh: vec![0.0; n],
@@ -670,17 +670,14 @@ impl Stepper for ExactStepper {
     fn step(&mut self, u: &[f64]) {
         let n = self.n;
         let (u0, u1) = (u[0], u[1]);
-        // x_h ← Φ x_h + Γ u as column AXPYs (column-major Φ): independent lanes, vectorisable,
-        // fixed order.
-        let (g0, g1) = self.gamma.split_at(n);
-        for ((o, a), b) in self.scratch.iter_mut().zip(g0).zip(g1) {
-            *o = a * u0 + b * u1;
-        }
-        for (col, &xj) in self.phi.chunks_exact(n).zip(&self.xh) {
-            for (o, a) in self.scratch.iter_mut().zip(col) {
-                *o += a * xj;
-            }
-        }
+        // x_h ← Φ x_h + Γ u (padded column-major Φ, Γ; fixed order on every ISA).
+        kernel::plant_update(
+            &self.phi,
+            &self.gamma,
+            &self.xh,
+            [u0, u1],
+            &mut self.scratch,
+        );
         std::mem::swap(&mut self.xh, &mut self.scratch);
         self.refresh_cx();
         if self.k < self.ramp_steps {

@@ -4,7 +4,7 @@ use approx::assert_relative_eq;
 use ridecontrol::actuators::{ActuatorSet, ActuatorsConfig};
 use ridecontrol::control::{
     ActuatorDemand, AntiWindup, Controller, ControllerConfig, Measurement, Pid, PidLoopSpec,
-    Sampled, Signal,
+    Sampled, Signal, SignalSet,
 };
 
 fn spec(kp: f64, ki: f64, kd: f64, tf: f64, aw: AntiWindup, lim: f64) -> PidLoopSpec {
@@ -363,4 +363,49 @@ fn unknown_actuator_error_lists_the_choices() {
         e.expected.contains("tfoil_port") && e.expected.contains("trimtab_stbd"),
         "{e}"
     );
+}
+
+/// A controller says what it measures and when: the PID the union of its loops' signals
+/// (point signals two each), the passive one nothing; a sampled controller reads its
+/// measurement exactly at the instants it samples (every 4th step here) and reports its
+/// period.
+#[test]
+fn controllers_declare_their_signals_and_sample_instants() {
+    let mut a = spec(1.0, 0.0, 0.0, 0.0, AntiWindup::None, 1.0);
+    a.signal = Signal::PitchRate;
+    let mut b = a.clone();
+    b.signal = Signal::VerticalAcceleration { x_m: 2.0 };
+    let pid = Pid::new("p", vec![a, b], 1).unwrap();
+    let want = SignalSet::PITCH_RATE.union(SignalSet::ACCELERATIONS);
+    assert_eq!(pid.signals(), want);
+    assert!(!pid.signals().contains(SignalSet::HEAVE));
+    assert_eq!(pid.sample_period_s(), None);
+    assert!(ridecontrol::control::Passive::new(2).signals().is_empty());
+    assert_eq!(
+        SignalSet::of(Signal::VerticalVelocity { x_m: 1.0 }),
+        SignalSet::HEAVE_VELOCITY.union(SignalSet::PITCH_RATE)
+    );
+    assert!(!SignalSet::ALL
+        .without(SignalSet::ACCELERATIONS)
+        .contains(SignalSet::ACCELERATIONS));
+    let calls = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let mut c = Sampled::new(
+        Box::new(Probe {
+            calls: calls.clone(),
+        }),
+        0.02,
+        1,
+    )
+    .unwrap();
+    assert_eq!(c.sample_period_s(), Some(0.02));
+    let dt = 0.005;
+    for n in 0..40 {
+        let t = n as f64 * dt;
+        let reads = c.reads_measurement_at(t);
+        let before = calls.lock().unwrap().len();
+        c.update(t, dt, &Measurement::default());
+        let sampled = calls.lock().unwrap().len() > before;
+        assert_eq!(reads, sampled, "step {n}");
+        assert_eq!(reads, n % 4 == 0, "step {n}");
+    }
 }

@@ -471,3 +471,37 @@ fn divergence_stops_the_run_and_the_log_records_the_failure() {
     let text = String::from_utf8_lossy(&bytes);
     assert!(text.contains("failed"));
 }
+
+/// What the observer reads does not change the run: the metrics of a metrics-only run
+/// (`SampleDetail::Metrics`: four plant outputs per step, the controller's signals evaluated
+/// only at its 50 Hz sample instants) equal bit for bit those of a fully recorded run, with
+/// and without the foils' orbital velocity (then each foil position's induced angle of
+/// attack is one derived plant channel).
+#[test]
+fn metrics_only_and_fully_recorded_runs_are_the_same_run() {
+    for orbital in [false, true] {
+        let mut r = settings(SEA, pid(-0.3, 0.3, 0.1), 0.01, 40.0);
+        if let ControllerConfig::Pid { sample_rate_hz, .. } = &mut r.controller {
+            *sample_rate_hz = Some(50.0);
+        }
+        if orbital {
+            let act: ActuatorsConfig = serde_json::from_str(&ACT.replace(
+                r#""aspect_ratio": 3.0,"#,
+                r#""aspect_ratio": 3.0, "depth_m": 0.15, "include_orbital_velocity": true,"#,
+            ))
+            .unwrap();
+            r.actuators = ActuatorSet::from_config(&act).unwrap();
+        }
+        let (full, obs) = run(&r);
+        assert!(obs.samples.len() > 1000);
+        let p = prepare_run(&db(), &r, None, false).unwrap();
+        let mut hook = p.hook;
+        let mut sim = Simulation::new(p.plant, &p.waves, p.sim).unwrap();
+        let mut m = MetricsConfig::new(r.dt_s, r.actuators.infos());
+        m.start_time_s = r.ramp_s;
+        let mut acc = MetricsAccumulator::new(m);
+        sim.run_with(&mut hook, &mut acc).unwrap();
+        assert_eq!(acc.summary(), full, "orbital {orbital}");
+        assert!(full.heave_rms_m > 0.0 && full.tfoil_peak_command_deg > 0.0);
+    }
+}

@@ -472,3 +472,79 @@ fn a_slowly_unstable_plant_stops_when_pitch_leaves_the_model_range() {
         ));
     }
 }
+
+/// A derived channel (`Stepper::add_channel`) is the weighted sum of plant outputs plus its
+/// own ramped wave channel `R(t) Re Σ c_i e^{iω_i t}`, for both steppers, through the ramp; a
+/// tracked derived channel equals the untracked one bit for bit; bad weights or a wrong
+/// coefficient count are refused.
+#[test]
+fn derived_channels_combine_outputs_and_a_ramped_wave_channel() {
+    let plant = oscillator(1.3, 0.1, 1.0);
+    let waves: Vec<WaveComponent> = (0..11)
+        .map(|i| WaveComponent {
+            omega_e_rad_s: 0.5 + 0.3 * i as f64,
+            f3_n: Complex64::new(1.0, 0.1 * i as f64),
+            f5_nm: Complex64::new(-0.2, 0.5),
+            phase_rad: 0.7 * i as f64,
+        })
+        .collect();
+    let c: Vec<Complex64> = (0..11)
+        .map(|i| Complex64::from_polar(0.3 + 0.05 * i as f64, 0.4 * i as f64))
+        .collect();
+    let (h, ramp) = (0.01, 0.5);
+    let weights = [(0usize, -1.5), (1usize, 0.25)];
+    let ramp_factor = |t: f64| {
+        if t < ramp {
+            0.5 * (1.0 - (std::f64::consts::PI * t / ramp).cos())
+        } else {
+            1.0
+        }
+    };
+    let wave_value = |t: f64| {
+        ramp_factor(t)
+            * waves
+                .iter()
+                .zip(&c)
+                .map(|(w, ci)| (ci * Complex64::from_polar(1.0, w.omega_e_rad_s * t)).re)
+                .sum::<f64>()
+    };
+    let mut exact = ExactStepper::new(&plant, h, &waves, ramp, &[0.1, 0.0]).unwrap();
+    let mut rk4 = Rk4Stepper::new(&plant, h, &waves, ramp, &[0.1, 0.0]).unwrap();
+    let je = exact.add_channel(&weights, &c).unwrap();
+    let jr = rk4.add_channel(&weights, &c).unwrap();
+    assert_eq!((je, jr), (2, 2));
+    assert_eq!(exact.add_channel(&[(0, -1.0)], &[]).unwrap(), 3);
+    let mut tracked = exact.clone();
+    tracked.track_outputs(&[je, 3]);
+    for k in 0..200 {
+        let u = [0.1 * (k as f64 * 0.05).sin(), 0.0];
+        let t = exact.time_s();
+        for (s, j) in [(&exact as &dyn Stepper, je), (&rk4 as &dyn Stepper, jr)] {
+            let want =
+                weights[0].1 * s.output(0, &u) + weights[1].1 * s.output(1, &u) + wave_value(t);
+            let got = s.output(j, &u);
+            assert!(
+                (got - want).abs() <= 1e-12 * (1.0 + want.abs()),
+                "step {k}: {got} vs {want}"
+            );
+        }
+        assert_eq!(
+            exact.output(3, &u).to_bits(),
+            (-exact.output(0, &u)).to_bits()
+        );
+        for j in [je, 3] {
+            assert_eq!(
+                exact.output(j, &u).to_bits(),
+                tracked.output(j, &u).to_bits(),
+                "step {k}"
+            );
+        }
+        exact.step(&u);
+        rk4.step(&u);
+        tracked.step(&u);
+    }
+    assert!(exact.add_channel(&[(7, 1.0)], &[]).is_err());
+    assert!(exact.add_channel(&[(0, f64::NAN)], &[]).is_err());
+    assert!(exact.add_channel(&[], &c[..3]).is_err());
+    assert!(rk4.add_channel(&[], &c[..3]).is_err());
+}

@@ -1,5 +1,7 @@
 //! Lift of the T-foil and of the trim tab, their linear terms and the foil's added mass.
 
+use super::LiftMode;
+
 /// Lift slope of Zhu & Ma (2020) Eq. 9, `C_Lα = 1.8π A_e/(1.8 + sqrt(A_e² + 4))` \[1/rad\], for
 /// effective aspect ratio `A_e` (a Helmbold-type low-aspect-ratio correction).
 #[inline]
@@ -172,20 +174,42 @@ impl TFoil {
         bias_rad: f64,
         inflow: &FoilInflow,
     ) -> SurfaceForce {
-        let alpha = delta_rad + self.induced_angle(speed_mps, inflow);
-        let clipped = alpha.clamp(-self.stall_rad, self.stall_rad);
-        let alpha0 = bias_rad.clamp(-self.stall_rad, self.stall_rad);
-        let k = 0.5 * rho * speed_mps * speed_mps * self.area_m2 * self.cl_alpha;
-        let force = if speed_mps < MIN_LIFT_SPEED_MPS {
-            0.0
-        } else {
-            k * (clipped - alpha0)
-        };
-        SurfaceForce {
-            alpha_eff_rad: alpha,
-            stalled: alpha.abs() > self.stall_rad,
-            force_n: force,
-            moment_nm: -self.x_m * force,
+        self.force_induced(
+            rho,
+            speed_mps,
+            delta_rad,
+            bias_rad,
+            self.induced_angle(speed_mps, inflow),
+        )
+    }
+
+    /// [`TFoil::force`] with the induced part of α_eff given (`induced_rad`, e.g. evaluated
+    /// as one derived plant channel: see [`crate::sim::Stepper::add_channel`]).
+    #[inline]
+    pub fn force_induced(
+        &self,
+        rho: f64,
+        speed_mps: f64,
+        delta_rad: f64,
+        bias_rad: f64,
+        induced_rad: f64,
+    ) -> SurfaceForce {
+        self.lift_constants(rho, speed_mps, bias_rad)
+            .force(delta_rad, induced_rad, LiftMode::Full)
+    }
+
+    /// The constants of this foil's lift at ρ, U and bias angle (see [`LiftConstants`]).
+    pub fn lift_constants(&self, rho: f64, speed_mps: f64, bias_rad: f64) -> LiftConstants {
+        LiftConstants {
+            foil: true,
+            lifting: speed_mps >= MIN_LIFT_SPEED_MPS,
+            include_orbital: self.include_orbital_velocity,
+            k: 0.5 * rho * speed_mps * speed_mps * self.area_m2 * self.cl_alpha,
+            x_m: self.x_m,
+            speed_mps,
+            stall_rad: self.stall_rad,
+            alpha0_rad: bias_rad.clamp(-self.stall_rad, self.stall_rad),
+            bias_rad,
         }
     }
 
@@ -255,13 +279,22 @@ impl TrimTab {
     /// Lift and moment at tab angle `delta_rad` as a perturbation about `bias_rad`.
     #[inline]
     pub fn force(&self, rho: f64, speed_mps: f64, delta_rad: f64, bias_rad: f64) -> SurfaceForce {
-        let k = 0.5 * rho * speed_mps * speed_mps * self.area_m2 * self.cl_delta;
-        let force = k * (delta_rad - bias_rad);
-        SurfaceForce {
-            alpha_eff_rad: delta_rad,
-            stalled: false,
-            force_n: force,
-            moment_nm: -self.x_m * force,
+        self.lift_constants(rho, speed_mps, bias_rad)
+            .force(delta_rad, 0.0, LiftMode::Full)
+    }
+
+    /// The constants of this tab's lift at ρ, U and bias angle (see [`LiftConstants`]).
+    pub fn lift_constants(&self, rho: f64, speed_mps: f64, bias_rad: f64) -> LiftConstants {
+        LiftConstants {
+            foil: false,
+            lifting: true,
+            include_orbital: false,
+            k: 0.5 * rho * speed_mps * speed_mps * self.area_m2 * self.cl_delta,
+            x_m: self.x_m,
+            speed_mps,
+            stall_rad: f64::INFINITY,
+            alpha0_rad: bias_rad,
+            bias_rad,
         }
     }
 
@@ -273,6 +306,94 @@ impl TrimTab {
             f3_per_rad: k,
             f5_per_rad: -self.x_m * k,
             ..Default::default()
+        }
+    }
+}
+
+/// What one surface's lift needs per step at a fixed density, speed and bias, computed once
+/// ([`TFoil::lift_constants`], [`TrimTab::lift_constants`],
+/// [`crate::actuators::Actuator::lift_constants`]): the closed loop evaluates
+/// [`LiftConstants::force`] every step without recomputing `K = ½ρU²A C_L` or matching on the
+/// surface kind. Bitwise the same forces as [`TFoil::force`] and [`TrimTab::force`] (those
+/// call it).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LiftConstants {
+    /// A T-foil (else a trim tab).
+    foil: bool,
+    /// U ≥ [`MIN_LIFT_SPEED_MPS`] (a foil below it gives no force).
+    lifting: bool,
+    /// The foil's `include_orbital_velocity`.
+    include_orbital: bool,
+    /// `K = ½ρU²A C_L` \[N/rad\].
+    k: f64,
+    /// Position x \[m\].
+    x_m: f64,
+    /// U \[m/s\].
+    speed_mps: f64,
+    /// Stall clip \[rad\] (∞ for a tab).
+    stall_rad: f64,
+    /// `clip(δ_bias)` \[rad\].
+    alpha0_rad: f64,
+    /// `δ_bias` \[rad\].
+    bias_rad: f64,
+}
+
+impl LiftConstants {
+    /// `K = ½ρU²A C_L` \[N/rad\].
+    pub fn lift_per_rad(&self) -> f64 {
+        self.k
+    }
+
+    /// True for a T-foil.
+    pub fn is_foil(&self) -> bool {
+        self.foil
+    }
+
+    /// The motion- and wave-induced part of α_eff (0 for a tab; [`TFoil::induced_angle`]).
+    #[inline]
+    pub fn induced_angle(&self, inflow: &FoilInflow) -> f64 {
+        if !self.foil || self.speed_mps < MIN_LIFT_SPEED_MPS {
+            return 0.0;
+        }
+        let w = if self.include_orbital {
+            inflow.orbital_w_mps
+        } else {
+            0.0
+        };
+        -inflow.pitch_rad
+            + (w - inflow.heave_vel_mps + self.x_m * inflow.pitch_rate_rad_s) / self.speed_mps
+    }
+
+    /// Force at surface angle `delta_rad` with induced angle `induced_rad` (a foil's; ignored
+    /// for a tab): a foil gives `K (clip(δ + α_ind) − clip(δ_bias))` ([`LiftMode::Full`]) or
+    /// that minus the linear induced part `K α_ind` ([`LiftMode::ControlAndNonlinear`]), a tab
+    /// `K (δ − δ_bias)`; moment `−x F`.
+    #[inline]
+    pub fn force(&self, delta_rad: f64, induced_rad: f64, mode: LiftMode) -> SurfaceForce {
+        if !self.foil {
+            let force = self.k * (delta_rad - self.bias_rad);
+            return SurfaceForce {
+                alpha_eff_rad: delta_rad,
+                stalled: false,
+                force_n: force,
+                moment_nm: -self.x_m * force,
+            };
+        }
+        let alpha = delta_rad + induced_rad;
+        let clipped = alpha.clamp(-self.stall_rad, self.stall_rad);
+        let mut force = if self.lifting {
+            self.k * (clipped - self.alpha0_rad)
+        } else {
+            0.0
+        };
+        if mode == LiftMode::ControlAndNonlinear {
+            force -= self.k * induced_rad;
+        }
+        SurfaceForce {
+            alpha_eff_rad: alpha,
+            stalled: alpha.abs() > self.stall_rad,
+            force_n: force,
+            moment_nm: -self.x_m * force,
         }
     }
 }

@@ -42,7 +42,8 @@ mod lift;
 mod servo;
 
 pub use lift::{
-    lift_slope_eq9, FoilInflow, LinearLiftTerms, SurfaceForce, TFoil, TrimTab, MIN_LIFT_SPEED_MPS,
+    lift_slope_eq9, FoilInflow, LiftConstants, LinearLiftTerms, SurfaceForce, TFoil, TrimTab,
+    MIN_LIFT_SPEED_MPS,
 };
 pub use servo::{Servo, ServoLimits};
 
@@ -340,19 +341,33 @@ impl Actuator {
         inflow: &FoilInflow,
         mode: LiftMode,
     ) -> SurfaceForce {
+        let c = self.lift_constants(rho, speed_mps);
+        c.force(delta, c.induced_angle(inflow), mode)
+    }
+
+    /// [`Actuator::force_at`] with the induced part of a T-foil's α_eff given
+    /// (`induced_rad`, the [`TFoil::induced_angle`] of the hull motion and orbital velocity;
+    /// ignored by a trim tab).
+    #[inline]
+    pub fn force_at_induced(
+        &self,
+        delta: f64,
+        rho: f64,
+        speed_mps: f64,
+        induced_rad: f64,
+        mode: LiftMode,
+    ) -> SurfaceForce {
+        self.lift_constants(rho, speed_mps)
+            .force(delta, induced_rad, mode)
+    }
+
+    /// The constants of the surface's lift at ρ and U about the servo's bias (computed once
+    /// per run by the closed loop; see [`LiftConstants`]).
+    pub fn lift_constants(&self, rho: f64, speed_mps: f64) -> LiftConstants {
         let bias = self.servo.limits().bias_rad;
         match &self.surface {
-            Surface::TFoil(f) => {
-                let mut out = f.force(rho, speed_mps, delta, bias, inflow);
-                if mode == LiftMode::ControlAndNonlinear {
-                    let k = 0.5 * rho * speed_mps * speed_mps * f.area_m2 * f.cl_alpha;
-                    let linear_induced = k * f.induced_angle(speed_mps, inflow);
-                    out.force_n -= linear_induced;
-                    out.moment_nm = -f.x_m * out.force_n;
-                }
-                out
-            }
-            Surface::TrimTab(t) => t.force(rho, speed_mps, delta, bias),
+            Surface::TFoil(f) => f.lift_constants(rho, speed_mps, bias),
+            Surface::TrimTab(t) => t.lift_constants(rho, speed_mps, bias),
         }
     }
 

@@ -88,6 +88,70 @@ pub enum Signal {
     },
 }
 
+/// A set of the six basic measured quantities (heave, heave velocity, heave acceleration,
+/// pitch, pitch rate, pitch acceleration): what a controller reads from its [`Measurement`],
+/// so the loop measures only those ([`Controller::signals`]; point signals read two each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SignalSet(u8);
+
+impl SignalSet {
+    /// Nothing.
+    pub const NONE: Self = Self(0);
+    /// Heave η3.
+    pub const HEAVE: Self = Self(1);
+    /// Heave velocity.
+    pub const HEAVE_VELOCITY: Self = Self(2);
+    /// Heave acceleration.
+    pub const HEAVE_ACCELERATION: Self = Self(4);
+    /// Pitch η5.
+    pub const PITCH: Self = Self(8);
+    /// Pitch rate.
+    pub const PITCH_RATE: Self = Self(16);
+    /// Pitch acceleration.
+    pub const PITCH_ACCELERATION: Self = Self(32);
+    /// The two accelerations.
+    pub const ACCELERATIONS: Self = Self(4 | 32);
+    /// All six.
+    pub const ALL: Self = Self(63);
+
+    /// The basic quantities `s` is formed from.
+    pub fn of(s: Signal) -> Self {
+        match s {
+            Signal::Heave => Self::HEAVE,
+            Signal::HeaveVelocity => Self::HEAVE_VELOCITY,
+            Signal::HeaveAcceleration => Self::HEAVE_ACCELERATION,
+            Signal::Pitch => Self::PITCH,
+            Signal::PitchRate => Self::PITCH_RATE,
+            Signal::PitchAcceleration => Self::PITCH_ACCELERATION,
+            Signal::VerticalDisplacement { .. } => Self(Self::HEAVE.0 | Self::PITCH.0),
+            Signal::VerticalVelocity { .. } => Self(Self::HEAVE_VELOCITY.0 | Self::PITCH_RATE.0),
+            Signal::VerticalAcceleration { .. } => Self::ACCELERATIONS,
+        }
+    }
+
+    /// Union.
+    #[must_use]
+    pub fn union(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+
+    /// This set without the members of `other`.
+    #[must_use]
+    pub fn without(self, other: Self) -> Self {
+        Self(self.0 & !other.0)
+    }
+
+    /// True when every member of `other` is in this set.
+    pub fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// True for the empty set.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
 /// Signal names accepted in files (`vertical_*` need `x_m`).
 pub const SIGNAL_NAMES: &str = "heave, heave_velocity, heave_acceleration, pitch, pitch_rate, \
      pitch_acceleration, vertical_displacement, vertical_velocity, vertical_acceleration";
@@ -252,6 +316,23 @@ pub trait Controller: Send {
     fn loops(&self) -> &[LoopSample] {
         &[]
     }
+    /// The measured quantities `update` reads (the loop fills only these in the
+    /// [`Measurement`], the others hold 0). Default: all six.
+    fn signals(&self) -> SignalSet {
+        SignalSet::ALL
+    }
+    /// False when an `update` at time `t` would not read its measurement (a sampled
+    /// controller between its samples: it returns the held demand), so the loop may skip
+    /// measuring. Default: always true.
+    fn reads_measurement_at(&self, _t: f64) -> bool {
+        true
+    }
+    /// The controller's own sample period \[s\] when it samples less often than it is called
+    /// (None: it reads the measurement at every call). Lets the loop decide whether to
+    /// evaluate the measured signals with every plant step or on demand.
+    fn sample_period_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The no-op controller: every actuator held at its bias.
@@ -270,6 +351,9 @@ impl Passive {
 impl Controller for Passive {
     fn name(&self) -> &str {
         "passive"
+    }
+    fn signals(&self) -> SignalSet {
+        SignalSet::NONE
     }
     fn update(&mut self, _t: f64, _dt: f64, _y: &Measurement) -> ActuatorDemand {
         ActuatorDemand::zeros(self.n_actuators)
@@ -320,6 +404,12 @@ impl Sampled {
     pub fn period_s(&self) -> f64 {
         self.period_s
     }
+
+    /// True when an update at `t` takes a new inner sample.
+    #[inline]
+    fn due(&self, t: f64) -> bool {
+        t + 1e-9 * self.period_s >= self.next_k as f64 * self.period_s
+    }
 }
 
 impl Controller for Sampled {
@@ -328,8 +418,7 @@ impl Controller for Sampled {
     }
 
     fn update(&mut self, t: f64, _dt: f64, y: &Measurement) -> ActuatorDemand {
-        let due = self.next_k as f64 * self.period_s;
-        if t + 1e-9 * self.period_s >= due {
+        if self.due(t) {
             let h = match self.last_t {
                 Some(last) => t - last,
                 None => self.period_s,
@@ -354,6 +443,23 @@ impl Controller for Sampled {
 
     fn loops(&self) -> &[LoopSample] {
         self.inner.loops()
+    }
+
+    fn signals(&self) -> SignalSet {
+        self.inner.signals()
+    }
+
+    #[inline]
+    fn reads_measurement_at(&self, t: f64) -> bool {
+        self.due(t) && self.inner.reads_measurement_at(t)
+    }
+
+    fn sample_period_s(&self) -> Option<f64> {
+        Some(
+            self.inner
+                .sample_period_s()
+                .map_or(self.period_s, |p| p.max(self.period_s)),
+        )
     }
 }
 

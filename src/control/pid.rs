@@ -1,6 +1,6 @@
 //! Discrete PID loops with a filtered derivative and anti-windup.
 
-use super::{ActuatorDemand, Controller, Measurement, Signal};
+use super::{ActuatorDemand, Controller, Measurement, Signal, SignalSet};
 use crate::error::InvalidInput;
 use crate::sim::LoopSample;
 
@@ -242,5 +242,11 @@ impl Controller for Pid {
 
     fn loops(&self) -> &[LoopSample] {
         &self.samples
+    }
+
+    fn signals(&self) -> SignalSet {
+        self.specs
+            .iter()
+            .fold(SignalSet::NONE, |a, s| a.union(SignalSet::of(s.signal)))
     }
 }

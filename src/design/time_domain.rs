@@ -152,7 +152,7 @@ struct PeakObserver {
 
 impl Observer for PeakObserver {
     fn detail(&self) -> SampleDetail {
-        SampleDetail::Motion
+        SampleDetail::Metrics
     }
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
         self.metrics.record(s)?;

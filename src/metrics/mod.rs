@@ -336,7 +336,7 @@ impl MetricsAccumulator {
 
 impl Observer for MetricsAccumulator {
     fn detail(&self) -> SampleDetail {
-        SampleDetail::Motion
+        SampleDetail::Metrics
     }
 
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {

@@ -46,13 +46,14 @@
 //! demand, angle and force buffers; the sample's actuator and loop vectors are filled in place
 //! after the first step).
 
-use super::driver::{LoopHook, Measure};
+use super::driver::{Integrator, LoopHook, Measure};
 use super::sample::{ActuatorSample, LoopSample, Observer, ObserverError, Sample, SampleDetail};
-use super::stepper::{check_rate, StepError, WaveComponent};
+use super::stepper::{check_rate, StepError, Stepper, WaveComponent};
 use crate::actuators::{
-    ActuatorSet, FoilInflow, LiftMode, LinearLiftTerms, SurfaceForce, MAX_ACTUATORS,
+    ActuatorSet, FoilInflow, LiftConstants, LiftMode, LinearLiftTerms, Surface, SurfaceForce,
+    MAX_ACTUATORS, MIN_LIFT_SPEED_MPS,
 };
-use crate::control::{Controller, Measurement};
+use crate::control::{Controller, Measurement, SignalSet};
 use crate::model::{
     ModelError, Plant, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
     OUT_PITCH_RATE, OUT_POINTS, STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
@@ -276,6 +277,21 @@ pub struct WavePoints {
     pub stern_x_m: f64,
 }
 
+/// How the loop gets each T-foil's motion- and wave-induced angle of attack.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FoilInduced {
+    /// From the measured pitch, heave velocity and pitch rate (`TFoil::induced_angle`): used
+    /// when the controller reads (nearly) all of them every step anyway and no foil includes
+    /// the orbital velocity.
+    FromMotions,
+    /// One derived plant channel per distinct foil position (`Stepper::add_channel`), index
+    /// per actuator in `alpha_channel`.
+    Channel,
+}
+
+/// No channel.
+const NO_CHANNEL: usize = usize::MAX;
+
 /// The closed-loop [`LoopHook`]: see the module docs.
 pub struct ClosedLoop {
     actuators: ActuatorSet,
@@ -292,7 +308,7 @@ pub struct ClosedLoop {
     orbital_w: [f64; MAX_ACTUATORS],
     forces: [SurfaceForce; MAX_ACTUATORS],
     inflow: FoilInflow,
-    /// Phasor bank on the field's components (only when needed).
+    /// Phasor bank on the field's components (only for sample wave elevations).
     bank: Option<PhasorBank>,
     /// Orbital-velocity channel per actuator (None: not included).
     orbital: Vec<Option<WaveChannel>>,
@@ -302,6 +318,18 @@ pub struct ClosedLoop {
     sample_waves: bool,
     t_s: f64,
     accelerations: bool,
+    /// What the controller measures (set by `prepare`).
+    measured: SignalSet,
+    induced: FoilInduced,
+    /// Per actuator: the stepper channel of its induced angle (`FoilInduced::Channel`).
+    alpha_channel: [usize; MAX_ACTUATORS],
+    /// Per actuator: the stepper channel of its orbital velocity, evaluated only for full
+    /// samples (the record's lift), or `NO_CHANNEL`.
+    orbital_channel: [usize; MAX_ACTUATORS],
+    /// The outputs `forces` reads every step (from `prepare`).
+    used: Vec<usize>,
+    /// Per actuator: its lift constants at this ρ and U.
+    lift: [LiftConstants; MAX_ACTUATORS],
 }
 
 impl ClosedLoop {
@@ -342,7 +370,7 @@ impl ClosedLoop {
                     elevation.push(f.elevation_channel(a.x_m(), a.y_m()));
                 }
             }
-            if orbital.iter().any(Option::is_some) || !elevation.is_empty() {
+            if !elevation.is_empty() {
                 bank = Some(f.phasor_bank(dt_s));
             }
         } else {
@@ -356,6 +384,10 @@ impl ClosedLoop {
                     "a T-foil includes the orbital velocity but no wave field was given".into(),
                 ));
             }
+        }
+        let mut lift = [LiftConstants::default(); MAX_ACTUATORS];
+        for (l, a) in lift.iter_mut().zip(actuators.actuators()) {
+            *l = a.lift_constants(rho, speed_mps);
         }
         Ok(Self {
             actuators,
@@ -376,6 +408,12 @@ impl ClosedLoop {
             elevation,
             t_s: f64::NAN,
             accelerations: true,
+            measured: SignalSet::ALL,
+            induced: FoilInduced::FromMotions,
+            alpha_channel: [NO_CHANNEL; MAX_ACTUATORS],
+            orbital_channel: [NO_CHANNEL; MAX_ACTUATORS],
+            used: vec![OUT_HEAVE, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE],
+            lift,
         })
     }
 
@@ -429,26 +467,22 @@ impl LoopHook for ClosedLoop {
             while bank.step() < k {
                 bank.advance();
             }
-            let r = crate::waves::ramp_factor(t_s, self.ramp_s);
-            for (i, ch) in self.orbital.iter().enumerate() {
-                self.orbital_w[i] = ch.as_ref().map_or(0.0, |c| r * bank.evaluate(c));
-            }
         }
-        let (heave_acc_mps2, pitch_acc_rad_s2) = if self.accelerations {
-            (m.output(OUT_HEAVE_ACC), m.output(OUT_PITCH_ACC))
-        } else {
-            (0.0, 0.0)
-        };
         let mut y = Measurement {
             t_s,
-            heave_m: m.output(OUT_HEAVE),
-            heave_vel_mps: m.output(OUT_HEAVE_VEL),
-            heave_acc_mps2,
-            pitch_rad: m.output(OUT_PITCH),
-            pitch_rate_rad_s: m.output(OUT_PITCH_RATE),
-            pitch_acc_rad_s2,
-            actuator_angles_rad: [0.0; MAX_ACTUATORS],
+            ..Measurement::default()
         };
+        // Only what the controller reads, and only when it reads it.
+        if self.controller.reads_measurement_at(t_s) {
+            let set = self.measured;
+            let get = |s: SignalSet, out: usize| if set.contains(s) { m.output(out) } else { 0.0 };
+            y.heave_m = get(SignalSet::HEAVE, OUT_HEAVE);
+            y.heave_vel_mps = get(SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL);
+            y.heave_acc_mps2 = get(SignalSet::HEAVE_ACCELERATION, OUT_HEAVE_ACC);
+            y.pitch_rad = get(SignalSet::PITCH, OUT_PITCH);
+            y.pitch_rate_rad_s = get(SignalSet::PITCH_RATE, OUT_PITCH_RATE);
+            y.pitch_acc_rad_s2 = get(SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC);
+        }
         self.actuators.angles_into(&mut y.actuator_angles_rad[..n]);
         self.angles_now[..n].copy_from_slice(&y.actuator_angles_rad[..n]);
         let d = self.controller.update(t_s, self.dt_s, &y);
@@ -459,30 +493,144 @@ impl LoopHook for ClosedLoop {
         // mean angle over the step.
         self.actuators
             .update_mean(&self.demand[..n], self.dt_s, &mut self.angles_mean[..n]);
-        self.inflow = FoilInflow {
-            heave_vel_mps: y.heave_vel_mps,
-            pitch_rad: y.pitch_rad,
-            pitch_rate_rad_s: y.pitch_rate_rad_s,
-            orbital_w_mps: 0.0,
+        let inflow = match self.induced {
+            FoilInduced::FromMotions => FoilInflow {
+                heave_vel_mps: m.output(OUT_HEAVE_VEL),
+                pitch_rad: m.output(OUT_PITCH),
+                pitch_rate_rad_s: m.output(OUT_PITCH_RATE),
+                orbital_w_mps: 0.0,
+            },
+            FoilInduced::Channel => FoilInflow::default(),
         };
-        let (f3, f5) = self.actuators.forces_at(
-            &self.angles_mean[..n],
-            self.rho,
-            self.speed_mps,
-            &self.inflow,
-            &self.orbital_w[..n],
-            LiftMode::ControlAndNonlinear,
-            &mut self.forces[..n],
-        );
+        self.inflow = inflow;
+        let (mut f3, mut f5) = (0.0, 0.0);
+        for i in 0..n {
+            let c = &self.lift[i];
+            let induced = match self.induced {
+                FoilInduced::FromMotions => c.induced_angle(&inflow),
+                FoilInduced::Channel => {
+                    let w = self.orbital_channel[i];
+                    if w != NO_CHANNEL {
+                        self.orbital_w[i] = m.output(w);
+                    }
+                    match self.alpha_channel[i] {
+                        NO_CHANNEL => 0.0,
+                        ch => m.output(ch),
+                    }
+                }
+            };
+            let f = c.force(self.angles_mean[i], induced, LiftMode::ControlAndNonlinear);
+            f3 += f.force_n;
+            f5 += f.moment_nm;
+            self.forces[i] = f;
+        }
         *u = [f3, f5];
     }
 
     fn outputs_used(&self) -> Vec<usize> {
-        let mut v = vec![OUT_HEAVE, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE];
-        if self.accelerations {
-            v.extend([OUT_HEAVE_ACC, OUT_PITCH_ACC]);
+        self.used.clone()
+    }
+
+    fn prepare(
+        &mut self,
+        stepper: &mut Integrator,
+        detail: SampleDetail,
+    ) -> Result<Vec<usize>, StepError> {
+        let mut measured = self.controller.signals();
+        if !self.accelerations {
+            measured = measured.without(SignalSet::ACCELERATIONS);
         }
-        v
+        self.measured = measured;
+        // A controller sampling at every step has its signals tracked; a slower one gets
+        // them evaluated on demand at its sample instants.
+        let every_step = self
+            .controller
+            .sample_period_s()
+            .is_none_or(|p| p < 1.5 * self.dt_s);
+        let basic = [
+            (SignalSet::HEAVE, OUT_HEAVE),
+            (SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL),
+            (SignalSet::HEAVE_ACCELERATION, OUT_HEAVE_ACC),
+            (SignalSet::PITCH, OUT_PITCH),
+            (SignalSet::PITCH_RATE, OUT_PITCH_RATE),
+            (SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC),
+        ];
+        let mut used: Vec<usize> = Vec::new();
+        if every_step {
+            used.extend(
+                basic
+                    .iter()
+                    .filter(|(s, _)| measured.contains(*s))
+                    .map(|&(_, o)| o),
+            );
+        }
+        // The foils' induced angle: from the measured pitch, heave velocity and pitch rate
+        // (tracked), unless a foil includes the orbital velocity: then one derived channel
+        // per distinct foil position carries `−η5 + (w − η̇3 + x η̇5)/U` whole, its orbital
+        // part from the stepper's own phasors (no second phasor bank). The choice depends
+        // on the actuators only, not on the controller (zero gains must reproduce the
+        // passive run bit for bit) nor on `detail`.
+        let acts = self.actuators.actuators();
+        let foils: Vec<usize> = (0..acts.len())
+            .filter(|&i| matches!(acts[i].surface(), Surface::TFoil(_)))
+            .collect();
+        let any_orbital = self.orbital.iter().any(Option::is_some);
+        let u = self.speed_mps;
+        self.alpha_channel = [NO_CHANNEL; MAX_ACTUATORS];
+        self.orbital_channel = [NO_CHANNEL; MAX_ACTUATORS];
+        if foils.is_empty() || u < MIN_LIFT_SPEED_MPS || !any_orbital {
+            self.induced = FoilInduced::FromMotions;
+            if !foils.is_empty() {
+                for o in [OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE] {
+                    if !used.contains(&o) {
+                        used.push(o);
+                    }
+                }
+            }
+        } else {
+            self.induced = FoilInduced::Channel;
+            // (x bits, orbital coefficients) → channel, shared by foils at the same place.
+            let mut made: Vec<(u64, Vec<Complex64>, usize)> = Vec::new();
+            for &i in &foils {
+                let Surface::TFoil(f) = acts[i].surface() else {
+                    continue;
+                };
+                let w: Vec<Complex64> = match &self.orbital[i] {
+                    Some(ch) => (0..ch.len()).map(|k| ch.coefficient(k)).collect(),
+                    None => Vec::new(),
+                };
+                let key = f.x_m.to_bits();
+                let found = made
+                    .iter()
+                    .find(|(x, c, _)| *x == key && c == &w)
+                    .map(|m| m.2);
+                let ch = match found {
+                    Some(c) => c,
+                    None => {
+                        // α_ind = −η5 + (w − η̇3 + x η̇5)/U (TFoil::induced_angle).
+                        let wave: Vec<Complex64> = w.iter().map(|c| c / u).collect();
+                        let c = stepper.add_channel(
+                            &[
+                                (OUT_PITCH, -1.0),
+                                (OUT_HEAVE_VEL, -1.0 / u),
+                                (OUT_PITCH_RATE, f.x_m / u),
+                            ],
+                            &wave,
+                        )?;
+                        made.push((key, w.clone(), c));
+                        used.push(c);
+                        c
+                    }
+                };
+                self.alpha_channel[i] = ch;
+                // The record's full lift needs the orbital velocity itself.
+                if detail == SampleDetail::Full && !w.is_empty() {
+                    self.orbital_channel[i] = stepper.add_channel(&[], &w)?;
+                }
+            }
+        }
+        self.used = used.clone();
+        Ok(used)
     }
 
     fn fill_sample_motion(&self, s: &mut Sample) {
@@ -514,10 +662,21 @@ impl LoopHook for ClosedLoop {
         let with_waves = self.sample_waves;
         let now = self.sample_is_now(s);
         // Full lift for the record (the plant carries the linear part).
+        // With the induced angles from derived channels the loop did not measure the
+        // motions: take them from the sample (no feed-through on these outputs).
+        let hull = match self.induced {
+            FoilInduced::FromMotions => self.inflow,
+            FoilInduced::Channel => FoilInflow {
+                heave_vel_mps: s.heave_vel_mps,
+                pitch_rad: s.pitch_rad,
+                pitch_rate_rad_s: s.pitch_rate_rad_s,
+                orbital_w_mps: 0.0,
+            },
+        };
         for (i, (a, out)) in acts.iter().zip(s.actuators.iter_mut()).enumerate() {
             let inflow = FoilInflow {
                 orbital_w_mps: self.orbital_w[i],
-                ..self.inflow
+                ..hull
             };
             // The force is the whole lift at the applied (step-mean) angle (the hook applied
             // only the control and stall part, the plant carries the linear part).

@@ -142,6 +142,7 @@ pub struct Measure<'a> {
 impl Measure<'_> {
     /// Output `index` (see `Plant::output_names` and the `model::OUT_*` constants) with the
     /// previous step's external force in the feed-through (accelerations).
+    #[inline]
     pub fn output(&self, index: usize) -> f64 {
         self.stepper.output(index, &self.u_prev)
     }
@@ -183,7 +184,23 @@ pub trait LoopHook {
     fn outputs_used(&self) -> Vec<usize> {
         (OUT_HEAVE..=OUT_PITCH_ACC).collect()
     }
+    /// Called once before the first step: the hook may add derived channels to the stepper
+    /// ([`Stepper::add_channel`], e.g. one per T-foil position for its induced angle of
+    /// attack) and returns the outputs `forces` reads every step (they are tracked, see
+    /// [`LoopHook::outputs_used`]). `detail` is what the observer will be given. What a hook
+    /// computes must not depend on `detail` (a logged run and an unlogged one are the same
+    /// run); it may only skip work for records nobody reads. Default: `outputs_used`.
+    fn prepare(
+        &mut self,
+        _stepper: &mut Integrator,
+        _detail: SampleDetail,
+    ) -> Result<Vec<usize>, StepError> {
+        Ok(self.outputs_used())
+    }
 }
+
+/// The outputs a [`SampleDetail::Metrics`] sample is built from (the rates stay 0).
+const METRICS_OUTPUTS: [usize; 4] = [OUT_HEAVE, OUT_PITCH, OUT_HEAVE_ACC, OUT_PITCH_ACC];
 
 /// The uncontrolled vessel: no external force.
 #[derive(Debug, Default, Clone, Copy)]
@@ -216,6 +233,7 @@ impl Stepper for Integrator {
             Integrator::Rk4(s) => s.step(u),
         }
     }
+    #[inline]
     fn time_s(&self) -> f64 {
         match self {
             Integrator::Exact(s) => s.time_s(),
@@ -234,6 +252,7 @@ impl Stepper for Integrator {
             Integrator::Rk4(s) => s.outputs(u, y),
         }
     }
+    #[inline]
     fn output(&self, index: usize, u: &[f64]) -> f64 {
         match self {
             Integrator::Exact(s) => s.output(index, u),
@@ -263,6 +282,16 @@ impl Stepper for Integrator {
         match self {
             Integrator::Exact(s) => s.track_outputs(outputs),
             Integrator::Rk4(s) => s.track_outputs(outputs),
+        }
+    }
+    fn add_channel(
+        &mut self,
+        weights: &[(usize, f64)],
+        wave: &[Complex64],
+    ) -> Result<usize, StepError> {
+        match self {
+            Integrator::Exact(s) => s.add_channel(weights, wave),
+            Integrator::Rk4(s) => s.add_channel(weights, wave),
         }
     }
 }
@@ -390,13 +419,20 @@ impl Simulation {
         } else {
             SampleDetail::Step
         };
-        let mut tracked = hook.outputs_used();
-        if detail >= SampleDetail::Motion {
-            tracked.extend(OUT_HEAVE..=OUT_PITCH_ACC);
+        let mut tracked = hook.prepare(&mut self.stepper, detail)?;
+        match detail {
+            SampleDetail::Step => {}
+            SampleDetail::Metrics => tracked.extend(METRICS_OUTPUTS),
+            SampleDetail::Motion | SampleDetail::Full => tracked.extend(OUT_HEAVE..=OUT_PITCH_ACC),
         }
         self.stepper.track_outputs(&tracked);
+        // Steps until the next recorded one (a countdown: no division per step).
+        let mut until_record = 0u64;
         for k in 0..=self.n_steps {
-            let record = every > 0 && k % every == 0;
+            let record = every > 0 && until_record == 0;
+            if every > 0 {
+                until_record = if record { every - 1 } else { until_record - 1 };
+            }
             let t = self.stepper.time_s();
             // Also at the final instant when it is recorded, so that its sample's actuator
             // angles, foil inflow and forces belong to t_N like its motions (they were those
@@ -416,6 +452,13 @@ impl Simulation {
                     SampleDetail::Step => {
                         sample.step = k;
                         sample.t_s = t;
+                    }
+                    SampleDetail::Metrics => {
+                        for j in METRICS_OUTPUTS {
+                            self.y[j] = self.stepper.output(j, &u);
+                        }
+                        self.fill_motion(&mut sample, k, t);
+                        hook.fill_sample_motion(&mut sample);
                     }
                     SampleDetail::Motion => {
                         for j in OUT_HEAVE..=OUT_PITCH_ACC {

@@ -108,6 +108,11 @@ pub struct ObserverError {
 pub enum SampleDetail {
     /// Nothing but `step` and `t_s`.
     Step,
+    /// Heave, pitch, their accelerations and the vertical accelerations at bow, CG and
+    /// stern (not the rates), and per actuator the name, command, actual angle, rate and
+    /// limit flags: what [`crate::metrics::MetricsAccumulator`] reads (four plant outputs per
+    /// step instead of six).
+    Metrics,
     /// Also the motions (heave, pitch, their rates and accelerations, the accelerations at
     /// bow, CG and stern) and per actuator the name, command, actual angle, rate and limit
     /// flags (what [`crate::metrics::MetricsAccumulator`] reads).

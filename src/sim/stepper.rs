@@ -164,6 +164,53 @@ pub trait Stepper {
     /// advance, so `output` on them costs one dot product over the states only. The values
     /// are bitwise those an untracked `output` call returns. Default: nothing (RK4).
     fn track_outputs(&mut self, _outputs: &[usize]) {}
+    /// Add a derived output channel `Σ_j w_j y_j + R(t) Re Σ_i c_i e^{iω_e,i t}`: a linear
+    /// combination of plant outputs (`weights`: (output index, weight) pairs, indices into
+    /// `Plant::output_names`) plus, optionally, a wave channel with one complex coefficient
+    /// per wave component (`wave`, in the components' order, ramped like the excitation;
+    /// empty = none), e.g. a T-foil's motion- and wave-induced angle of attack. Returns its
+    /// output index (`n_outputs` for the first one, then counting up), usable with `output`
+    /// and `track_outputs` like a plant output; `outputs` still returns the plant outputs
+    /// only. The combination is formed once here (C row, D row, wave coefficients), so a
+    /// tracked derived channel costs what one plant output does.
+    fn add_channel(
+        &mut self,
+        weights: &[(usize, f64)],
+        wave: &[Complex64],
+    ) -> Result<usize, StepError>;
+}
+
+/// The C row, D row (2 entries) of a derived channel `Σ w_j y_j` (see
+/// [`Stepper::add_channel`]), from row-major C (`p × n`) and D (`p × 2`).
+fn combine_rows(
+    c: &[f64],
+    d: &[f64],
+    n: usize,
+    p: usize,
+    weights: &[(usize, f64)],
+    wave_len: usize,
+    n_waves: usize,
+) -> Result<(Vec<f64>, [f64; 2]), StepError> {
+    if wave_len != 0 && wave_len != n_waves {
+        return Err(StepError::Invalid(format!(
+            "derived channel with {wave_len} wave coefficients, the run has {n_waves} components"
+        )));
+    }
+    let mut crow = vec![0.0; n];
+    let mut drow = [0.0; 2];
+    for &(j, w) in weights {
+        if j >= p || !w.is_finite() {
+            return Err(StepError::Invalid(format!(
+                "derived channel weight {w} on output {j} (the plant has {p} outputs)"
+            )));
+        }
+        for (o, cj) in crow.iter_mut().zip(&c[j * n..(j + 1) * n]) {
+            *o += w * cj;
+        }
+        drow[0] += w * d[2 * j];
+        drow[1] += w * d[2 * j + 1];
+    }
+    Ok((crow, drow))
 }
 
 /// Apply the h·|λ| ≤ [`MAX_H_LAMBDA`] rule to a rate that is not in the plant's A, e.g. an
@@ -409,6 +456,31 @@ impl Bank {
         for (t, &r) in rows.iter().enumerate() {
             self.tracked[t] = self.eval(&self.y_re, &self.y_im, r);
         }
+    }
+
+    /// Append an output row `Σ_j w_j Y_j + pattern[r] c_src` per component, component `i`
+    /// being sinusoid `r = i mod pattern.len()` of wave component `src = i / pattern.len()`
+    /// (`pattern` = [1] for the plain bank, the ramp weights [½, −¼, −¼] for the ramp bank).
+    fn add_row(&mut self, weights: &[(usize, f64)], wave: &[Complex64], pattern: &[f64]) {
+        let ncp = self.ncp;
+        let mut re = vec![0.0; ncp];
+        let mut im = vec![0.0; ncp];
+        for i in 0..self.nc {
+            let (mut a, mut b) = (0.0, 0.0);
+            for &(j, w) in weights {
+                a += w * self.y_re[j * ncp + i];
+                b += w * self.y_im[j * ncp + i];
+            }
+            if let Some(c) = wave.get(i / pattern.len()) {
+                let k = pattern[i % pattern.len()];
+                a += k * c.re;
+                b += k * c.im;
+            }
+            re[i] = a;
+            im[i] = b;
+        }
+        self.y_re.extend(re);
+        self.y_im.extend(im);
     }
 
     #[inline]
@@ -746,7 +818,7 @@ impl Stepper for ExactStepper {
     fn track_outputs(&mut self, outputs: &[usize]) {
         let mut list: Vec<usize> = Vec::new();
         for &j in outputs {
-            if j < self.p && !list.contains(&j) && list.len() < 8 {
+            if j < self.track_pos.len() && !list.contains(&j) && list.len() < 8 {
                 list.push(j);
             }
         }
@@ -778,7 +850,30 @@ impl Stepper for ExactStepper {
 
     #[inline]
     fn divergence_norm(&self) -> f64 {
-        self.xh.iter().map(|v| v * v).sum::<f64>().sqrt()
+        dot(&self.xh, &self.xh).sqrt()
+    }
+
+    fn add_channel(
+        &mut self,
+        weights: &[(usize, f64)],
+        wave: &[Complex64],
+    ) -> Result<usize, StepError> {
+        let (crow, drow) = combine_rows(
+            &self.c,
+            &self.d,
+            self.n,
+            self.p,
+            weights,
+            wave.len(),
+            self.plain.len(),
+        )?;
+        let index = self.track_pos.len();
+        self.c.extend(crow);
+        self.d.extend(drow);
+        self.plain.add_row(weights, wave, &[1.0]);
+        self.ramp_bank.add_row(weights, wave, &[0.5, -0.25, -0.25]);
+        self.track_pos.push(NOT_TRACKED);
+        Ok(index)
     }
 }
 
@@ -811,6 +906,8 @@ pub struct Rk4Stepper {
     half_im: Vec<f64>,
     s_re: Vec<f64>,
     s_im: Vec<f64>,
+    /// Wave coefficients (re, im) of the derived channels (outputs `p..`).
+    extra_wave: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Rk4Stepper {
@@ -883,6 +980,7 @@ impl Rk4Stepper {
             half_im,
             s_re: vec![0.0; nc],
             s_im: vec![0.0; nc],
+            extra_wave: Vec::new(),
         })
     }
 
@@ -971,7 +1069,37 @@ impl Stepper for Rk4Stepper {
         let n = self.n;
         let f = self.wave_force();
         let row = &self.c[j * n..(j + 1) * n];
-        self.d[2 * j] * (u[0] + f[0]) + self.d[2 * j + 1] * (u[1] + f[1]) + dot(row, &self.x)
+        let y =
+            self.d[2 * j] * (u[0] + f[0]) + self.d[2 * j + 1] * (u[1] + f[1]) + dot(row, &self.x);
+        match j.checked_sub(self.p).and_then(|e| self.extra_wave.get(e)) {
+            Some((wr, wi)) if !wr.is_empty() => {
+                y + self.ramp(self.time_s()) * re_dot_plain(wr, wi, &self.p_re, &self.p_im)
+            }
+            _ => y,
+        }
+    }
+
+    fn add_channel(
+        &mut self,
+        weights: &[(usize, f64)],
+        wave: &[Complex64],
+    ) -> Result<usize, StepError> {
+        let (crow, drow) = combine_rows(
+            &self.c,
+            &self.d,
+            self.n,
+            self.p,
+            weights,
+            wave.len(),
+            self.omega.len(),
+        )?;
+        self.c.extend(crow);
+        self.d.extend(drow);
+        self.extra_wave.push((
+            wave.iter().map(|c| c.re).collect(),
+            wave.iter().map(|c| c.im).collect(),
+        ));
+        Ok(self.p + self.extra_wave.len() - 1)
     }
 
     fn state(&self, x: &mut [f64]) {

@@ -31,7 +31,10 @@ pub struct ServoLimits {
 pub struct Servo {
     limits: ServoLimits,
     angle_rad: f64,
-    rate_rad_s: f64,
+    /// Angle before the last step and that step's length (the rate is formed on demand:
+    /// no division per step).
+    prev_angle_rad: f64,
+    last_dt: f64,
     command_rad: f64,
     at_angle_limit: bool,
     at_rate_limit: bool,
@@ -47,7 +50,8 @@ impl Servo {
         Self {
             limits,
             angle_rad: rest,
-            rate_rad_s: 0.0,
+            prev_angle_rad: rest,
+            last_dt: 0.0,
             command_rad: rest,
             at_angle_limit: false,
             at_rate_limit: false,
@@ -94,11 +98,8 @@ impl Servo {
         let free = self.angle_rad + step;
         let new = free.clamp(self.limits.min_rad, self.limits.max_rad);
         self.at_angle_limit = free > self.limits.max_rad || free < self.limits.min_rad;
-        self.rate_rad_s = if dt > 0.0 {
-            (new - self.angle_rad) / dt
-        } else {
-            0.0
-        };
+        self.prev_angle_rad = self.angle_rad;
+        self.last_dt = dt;
         self.angle_rad = new;
     }
 
@@ -130,7 +131,11 @@ impl Servo {
     /// Mean rate over the last step \[rad/s\].
     #[inline]
     pub fn rate_rad_s(&self) -> f64 {
-        self.rate_rad_s
+        if self.last_dt > 0.0 {
+            (self.angle_rad - self.prev_angle_rad) / self.last_dt
+        } else {
+            0.0
+        }
     }
 
     /// Last absolute command \[rad\].

@@ -729,6 +729,16 @@ impl ExactStepper {
         }
     }
 
+    /// [`Stepper::output`] of an untracked output: `D_j u + C_j x_h + Re Σ Y_ji p_i`.
+    #[inline(never)]
+    fn output_untracked(&self, j: usize, u: &[f64]) -> f64 {
+        let bank = self.active();
+        let n = self.n;
+        let row = &self.c[j * n..(j + 1) * n];
+        let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + dot(row, &self.xh);
+        acc + bank.eval(&bank.y_re, &bank.y_im, j)
+    }
+
     /// Σ_i |X_i| over the plain (post-ramp) bank, X_i = (iω_iI − A)⁻¹ B q_i: a bound on the
     /// steady wave response (the same quantity as [`crate::sim::particular_bound`], from the
     /// bank already solved).
@@ -799,18 +809,14 @@ impl Stepper for ExactStepper {
 
     #[inline]
     fn output(&self, j: usize, u: &[f64]) -> f64 {
-        let bank = self.active();
+        // The tracked case is a few flops and is inlined into the loop; the untracked one
+        // (two dot products) is not.
         match self.track_pos[j] {
-            NOT_TRACKED => {
-                let n = self.n;
-                let row = &self.c[j * n..(j + 1) * n];
-                let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + dot(row, &self.xh);
-                acc + bank.eval(&bank.y_re, &bank.y_im, j)
-            }
+            NOT_TRACKED => self.output_untracked(j, u),
             t => {
                 let t = t as usize;
                 let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + self.tracked_cx[t];
-                acc + bank.tracked[t]
+                acc + self.active().tracked[t]
             }
         }
     }

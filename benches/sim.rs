@@ -84,9 +84,12 @@ fn bench(c: &mut Criterion) {
 }
 
 /// The full closed loop (issue 3): the same plants and sea with two T-foils and two trim
-/// tabs (their linear terms in the plant), a PID on pitch rate and heave velocity, servos
-/// with lag and limits; `null` = record_every 0 (no samples), `metrics` = every step into a
-/// `MetricsAccumulator` (logging off, as `ridecontrol run --no-log`).
+/// tabs (their linear terms in the plant), a PID at 50 Hz on pitch rate and heave velocity,
+/// servos with lag and limits; `null` = record_every 0 (no samples), `metrics` = every step
+/// into a `MetricsAccumulator` (logging off, as `ridecontrol run --no-log`). Tracked stepper
+/// channels per step: `null` 3 (pitch, heave velocity, pitch rate for the foils' induced
+/// angle; the controller reads the last two at its sample instants), `metrics` 6 (plus
+/// heave and the two accelerations, `SampleDetail::Metrics`).
 fn bench_closed_loop(c: &mut Criterion) {
     use ridecontrol::actuators::{ActuatorSet, ActuatorsConfig};
     use ridecontrol::control::ControllerConfig;

@@ -2,9 +2,11 @@
 //!
 //! Each step k, [`ClosedLoop::forces`]:
 //!
-//! 1. measures heave, pitch, their rates and (unless switched off with
-//!    [`ClosedLoop::set_measure_accelerations`]) accelerations from the plant outputs into a
-//!    [`Measurement`];
+//! 1. measures what the controller reads ([`crate::control::Controller::signals`]; the
+//!    accelerations only if not switched off with [`ClosedLoop::set_measure_accelerations`])
+//!    and only at the instants it reads them
+//!    ([`crate::control::Controller::reads_measurement_at`]: a controller sampled at 50 Hz
+//!    in a 100 Hz loop is measured every second step) into a [`Measurement`];
 //! 2. calls the controller (`Box<dyn Controller>`; a [`crate::control::Sampled`] wrapper gives
 //!    it its own sample rate with a zero-order hold) for the demand (deviation from the bias);
 //! 3. advances the servos from t_k to t_{k+1} with that command held (exact lag, rate limit,
@@ -30,18 +32,25 @@
 //! phases as the excitation, integrated exactly like the excitation). The hook then returns
 //! only the control lift and the stall correction
 //! ([`LiftMode::ControlAndNonlinear`]: `K (clip(α_eff) − clip(δ_bias)) − K (α_eff − δ)`), so
-//! nothing is counted twice and the total is the full nonlinear lift. The orbital velocity
-//! the stall clip needs is evaluated from a phasor bank on the same components (ramped like
-//! the excitation).
+//! nothing is counted twice and the total is the full nonlinear lift. The stall clip needs
+//! the induced angle α_eff − δ: from the measured pitch, heave velocity and pitch rate, or,
+//! when a foil includes the orbital velocity, from one **derived plant channel** per distinct
+//! foil position ([`crate::sim::Stepper::add_channel`], set up in [`LoopHook::prepare`]):
+//! `−η5 + (w − η̇3 + x η̇5)/U` as one row of C and D plus the orbital velocity's wave
+//! coefficients on the stepper's own phasors (same components, phases and ramp as the
+//! excitation), so there is no second phasor bank and the orbital velocity costs nothing
+//! beyond that channel.
 //!
 //! ## Cost
 //!
-//! Per step: the four (six with acceleration feedback) plant outputs the loop reads are
-//! tracked by the stepper ([`LoopHook::outputs_used`]: their wave parts come out of the
-//! phasor-advance pass), one controller update, one servo update per actuator, and, only when
-//! a foil includes the orbital velocity or samples carry wave elevations, one phasor-bank
-//! advance and one channel evaluation per foil. A metrics-only observer
-//! ([`crate::sim::SampleDetail::Motion`]) gets only the motions and the actuator command,
+//! Per step, as tracked stepper outputs (their wave parts come out of the phasor-advance
+//! pass, [`LoopHook::prepare`]): the pitch, heave velocity and pitch rate the foils need (or
+//! one derived channel per foil position with the orbital velocity) and the signals of a
+//! controller that samples at every step; a slower controller's signals are evaluated on
+//! demand at its sample instants. Then one controller update, one servo update per actuator
+//! and one force per surface from constants computed once ([`LiftConstants`]). Only when
+//! samples carry wave elevations (logs) does a phasor bank advance. A metrics-only observer
+//! ([`crate::sim::SampleDetail::Metrics`]) gets the motions it reads and the actuator command,
 //! angle and flags ([`LoopHook::fill_sample_motion`]). No allocation per step (fixed-size
 //! demand, angle and force buffers; the sample's actuator and loop vectors are filled in place
 //! after the first step).

@@ -280,3 +280,16 @@ fn aligned_vec_starts_on_a_cache_line_and_derefs_to_its_length() {
         assert!(z.len() == len && z.iter().all(|x| x.to_bits() == 0));
     }
 }
+
+#[test]
+fn aligned_vec_extends_in_place_and_stays_aligned() {
+    for (a_len, b_len) in [(0usize, 5usize), (8, 8), (200, 200), (3, 13)] {
+        let a: Vec<f64> = (0..a_len).map(|i| i as f64).collect();
+        let b: Vec<f64> = (0..b_len).map(|i| -(i as f64) - 1.0).collect();
+        let mut v = kernel::AlignedVec::from(a.as_slice());
+        v.extend_from_slice(&b);
+        let want: Vec<f64> = a.iter().chain(&b).copied().collect();
+        assert_eq!(&v[..], &want[..]);
+        assert_eq!(v.as_ptr() as usize % 64, 0);
+    }
+}

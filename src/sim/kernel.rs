@@ -81,6 +81,15 @@ impl AlignedVec {
             len,
         }
     }
+
+    /// Append `v` (set-up only: it may reallocate).
+    pub(crate) fn extend_from_slice(&mut self, v: &[f64]) {
+        let old = self.len;
+        self.len += v.len();
+        self.blocks
+            .resize(self.len.div_ceil(LANES), Block::default());
+        self[old..].copy_from_slice(v);
+    }
 }
 
 impl From<&[f64]> for AlignedVec {

@@ -479,8 +479,8 @@ impl Bank {
             re[i] = a;
             im[i] = b;
         }
-        self.y_re.extend(re);
-        self.y_im.extend(im);
+        self.y_re.extend_from_slice(&re);
+        self.y_im.extend_from_slice(&im);
     }
 
     #[inline]

@@ -264,3 +264,35 @@ fn linear_case_matches_the_frequency_domain_evaluator() {
         );
     }
 }
+
+/// With heave and pitch the only objectives the evaluator skips the accelerations, and the
+/// responses keep the bits of the full evaluation (heave, pitch, the angle peaks of the
+/// constraints); the skipped fields are NaN, not a misleading 0.
+#[test]
+fn heave_pitch_only_evaluation_keeps_the_bits_of_the_full_one() {
+    use ridecontrol::design::{MotionEvaluator, Objective};
+    let (_, _, full) = wpc(40.0);
+    let (_, _, lean) = wpc(40.0);
+    let lean = lean.with_objectives(&[Objective::Heave, Objective::Pitch]);
+    for d in designs() {
+        let a = full.response(&d).unwrap();
+        let b = lean.response(&d).unwrap();
+        for (name, x, y) in [
+            ("heave", a.heave, b.heave),
+            ("pitch", a.pitch, b.pitch),
+            ("tfoil peak", a.tfoil_peak_deg, b.tfoil_peak_deg),
+            ("tab peak", a.tab_peak_deg, b.tab_peak_deg),
+        ] {
+            assert_eq!(x.to_bits(), y.to_bits(), "{name}: {x} vs {y}");
+        }
+        assert!(a.bow_acceleration.is_finite() && a.msi_iso_percent.is_finite());
+        assert!(
+            b.bow_acceleration.is_nan() && b.msi_percent.is_nan() && b.msi_iso_percent.is_nan()
+        );
+    }
+    // Any other objective keeps the full evaluation.
+    let (_, _, rich) = wpc(40.0);
+    let rich = rich.with_objectives(&[Objective::Heave, Objective::BowAcceleration]);
+    let r = rich.response(&designs()[0]).unwrap();
+    assert!(r.bow_acceleration.is_finite());
+}

@@ -163,7 +163,8 @@ pub(super) fn problem_for(
             None => None,
         };
         let scenario = Scenario::new(&file, hull.as_ref()).map_err(|e| anyhow!("{e}"))?;
-        let e = TimeDomainEvaluator::new(setup.db.clone(), &file, &scenario, s.tab_x_m, s.limits)?;
+        let e = TimeDomainEvaluator::new(setup.db.clone(), &file, &scenario, s.tab_x_m, s.limits)?
+            .with_objectives(&s.objectives()?);
         AnyEvaluator::TimeDomain(Box::new(e))
     } else {
         let e =

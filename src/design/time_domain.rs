@@ -40,7 +40,7 @@
 //! computed by the problem as for every evaluator. The full [`Metrics`] (MSI, limit
 //! fractions, ...) of a design come from [`TimeDomainEvaluator::simulate`].
 
-use super::problem::{Design, DesignError, Limits, MotionEvaluator, Response};
+use super::problem::{Design, DesignError, Limits, MotionEvaluator, Objective, Response};
 use crate::actuators::{ActuatorKind, ActuatorSet, ActuatorsConfig};
 use crate::control::ControllerConfig;
 use crate::error::InvalidInput;
@@ -144,6 +144,7 @@ pub struct DesignRun {
 /// Metrics plus the per-kind command peaks (the tab's about its bias).
 struct PeakObserver {
     metrics: MetricsAccumulator,
+    detail: SampleDetail,
     kinds: Vec<(ActuatorKind, f64)>,
     start_s: f64,
     tfoil_peak: f64,
@@ -152,7 +153,7 @@ struct PeakObserver {
 
 impl Observer for PeakObserver {
     fn detail(&self) -> SampleDetail {
-        SampleDetail::Metrics
+        self.detail
     }
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
         self.metrics.record(s)?;
@@ -189,6 +190,8 @@ pub struct TimeDomainEvaluator {
     id: String,
     /// Exposure of the ISO 2631-1 MSI objective (`design.exposure_s`, default 2 h) \[s\].
     exposure_s: f64,
+    /// Only heave and pitch are needed ([`TimeDomainEvaluator::with_objectives`]).
+    heave_pitch_only: bool,
 }
 
 fn prep(e: PrepareError) -> DesignError {
@@ -270,7 +273,20 @@ impl TimeDomainEvaluator {
                 .as_ref()
                 .and_then(|d| d.exposure_s)
                 .unwrap_or(7200.0),
+            heave_pitch_only: false,
         })
+    }
+
+    /// Evaluate only what `objectives` need: when they are all heave and pitch, the runs
+    /// evaluate two motion outputs per step instead of four (no accelerations; the
+    /// constraints need only the commanded angles) and the responses carry NaN for the bow
+    /// acceleration and the MSIs. Heave, pitch and the angle peaks keep the same bits (a
+    /// plant output has the same value whichever others are evaluated). Default: everything.
+    pub fn with_objectives(mut self, objectives: &[Objective]) -> Self {
+        self.heave_pitch_only = objectives
+            .iter()
+            .all(|o| matches!(o, Objective::Heave | Objective::Pitch));
+        self
     }
 
     /// The validated run settings every design uses.
@@ -298,7 +314,9 @@ impl TimeDomainEvaluator {
         design_sections(&self.actuators, &self.controller, design, self.tab_x_m)
     }
 
-    /// Simulate `design`: its metrics and constraint peaks.
+    /// Simulate `design`: its metrics and constraint peaks. After
+    /// [`with_objectives`](Self::with_objectives) with heave and pitch only, the acceleration
+    /// metrics (and the MSIs) are not evaluated and read 0.
     pub fn simulate(&self, design: &Design) -> Result<DesignRun, DesignError> {
         let (acfg, ccfg) = self.sections(design);
         let actuators = ActuatorSet::from_config(&acfg).map_err(|e| e.within("actuators"))?;
@@ -341,6 +359,11 @@ impl TimeDomainEvaluator {
         mcfg.exposure_s = self.exposure_s;
         let mut obs = PeakObserver {
             metrics: MetricsAccumulator::new(mcfg),
+            detail: if self.heave_pitch_only {
+                SampleDetail::HeavePitch
+            } else {
+                SampleDetail::Metrics
+            },
             kinds,
             start_s: self.run.ramp_s,
             tfoil_peak: 0.0,
@@ -365,14 +388,15 @@ impl MotionEvaluator for TimeDomainEvaluator {
 
     fn response(&self, design: &Design) -> Result<Response, DesignError> {
         let r = self.simulate(design)?;
+        let rich = |v: f64| if self.heave_pitch_only { f64::NAN } else { v };
         Ok(Response {
             heave: r.metrics.heave_rms_m,
             pitch: r.metrics.pitch_rms_deg,
-            bow_acceleration: r.metrics.accel_bow_rms_mps2,
+            bow_acceleration: rich(r.metrics.accel_bow_rms_mps2),
             tfoil_peak_deg: r.tfoil_peak_command_deg,
             tab_peak_deg: r.tab_peak_deviation_deg,
-            msi_percent: r.metrics.msi_bow_percent,
-            msi_iso_percent: r.metrics.msi_iso_bow_percent,
+            msi_percent: rich(r.metrics.msi_bow_percent),
+            msi_iso_percent: rich(r.metrics.msi_iso_bow_percent),
             ..Response::default()
         })
     }

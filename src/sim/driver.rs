@@ -202,6 +202,10 @@ pub trait LoopHook {
 /// The outputs a [`SampleDetail::Metrics`] sample is built from (the rates stay 0).
 const METRICS_OUTPUTS: [usize; 4] = [OUT_HEAVE, OUT_PITCH, OUT_HEAVE_ACC, OUT_PITCH_ACC];
 
+/// The outputs a [`SampleDetail::HeavePitch`] sample is built from (rates and accelerations
+/// stay 0).
+const HEAVE_PITCH_OUTPUTS: [usize; 2] = [OUT_HEAVE, OUT_PITCH];
+
 /// The uncontrolled vessel: no external force.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct NoForces;
@@ -422,6 +426,7 @@ impl Simulation {
         let mut tracked = hook.prepare(&mut self.stepper, detail)?;
         match detail {
             SampleDetail::Step => {}
+            SampleDetail::HeavePitch => tracked.extend(HEAVE_PITCH_OUTPUTS),
             SampleDetail::Metrics => tracked.extend(METRICS_OUTPUTS),
             SampleDetail::Motion | SampleDetail::Full => tracked.extend(OUT_HEAVE..=OUT_PITCH_ACC),
         }
@@ -452,6 +457,13 @@ impl Simulation {
                     SampleDetail::Step => {
                         sample.step = k;
                         sample.t_s = t;
+                    }
+                    SampleDetail::HeavePitch => {
+                        for j in HEAVE_PITCH_OUTPUTS {
+                            self.y[j] = self.stepper.output(j, &u);
+                        }
+                        self.fill_motion(&mut sample, k, t);
+                        hook.fill_sample_motion(&mut sample);
                     }
                     SampleDetail::Metrics => {
                         for j in METRICS_OUTPUTS {

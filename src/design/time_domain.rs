@@ -277,15 +277,19 @@ impl TimeDomainEvaluator {
         })
     }
 
-    /// Evaluate only what `objectives` need: when they are all heave and pitch, the runs
+    /// Evaluate only what `objectives` need: when they are all heave, pitch and appendage drag
+    /// (a function of the design alone, [`crate::design::drag`]), the runs
     /// evaluate two motion outputs per step instead of four (no accelerations; the
     /// constraints need only the commanded angles) and the responses carry NaN for the bow
     /// acceleration and the MSIs. Heave, pitch and the angle peaks keep the same bits (a
     /// plant output has the same value whichever others are evaluated). Default: everything.
     pub fn with_objectives(mut self, objectives: &[Objective]) -> Self {
-        self.heave_pitch_only = objectives
-            .iter()
-            .all(|o| matches!(o, Objective::Heave | Objective::Pitch));
+        self.heave_pitch_only = objectives.iter().all(|o| {
+            matches!(
+                o,
+                Objective::Heave | Objective::Pitch | Objective::AppendageDrag
+            )
+        });
         self
     }
 

@@ -3,12 +3,15 @@
 //! the two parts of one evaluation (response, stability constraints).
 //!
 //! Time-domain evaluator (`design_td/*`): the paper's irregular case as `ridecontrol optimize`
-//! would simulate it (the run sections of `scenarios/paper_case_irregular.json`, i.e.
-//! `wpc_sea_state5_rcs.json`: strip-theory database, 200 components, 600 s at dt = 0.01 s,
-//! PID at 100 Hz, servo lag, rate and angle limits), 20 random designs in the default
-//! bounds evaluated serially (`designs_per_s` = 20 / time; 25,000 designs on 2 cores take
-//! 12,500 / designs_per_s seconds), and one design with a one-step run (the per-design set-up:
-//! plant terms, matrix exponential, wave-bank solves, controller).
+//! simulates it (the run sections of `scenarios/paper_case_irregular.json`: strip-theory
+//! database on demihull sections, constant-coefficient plant, 200 components, 600 s at
+//! dt = 0.01 s, PID at 100 Hz, servo lag, rate and angle limits; objectives heave and pitch,
+//! so no accelerations are evaluated), 20 random designs in the default bounds evaluated
+//! serially (`designs_per_s` = 20 / time; 25,000 designs on 2 cores take 12,500 /
+//! designs_per_s seconds), the same with the fluid-memory plant of `wpc_sea_state5_rcs.json`
+//! (30 states) and every metric (`*_fluid_memory_all_metrics`), and one design with a
+//! one-step run (the per-design set-up: plant terms, matrix exponential, wave-bank solves,
+//! controller).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ridecontrol::design::synthetic::model_wpc_database;
@@ -83,11 +86,10 @@ fn bench_time_domain(c: &mut Criterion) {
     use ridecontrol::design::TimeDomainEvaluator;
     use ridecontrol::scenario::{Scenario, ScenarioFile};
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let load = |duration: Option<f64>| {
-        let mut file: ScenarioFile = serde_json::from_str(
-            &std::fs::read_to_string(dir.join("wpc_sea_state5_rcs.json")).expect("scenario"),
-        )
-        .expect("scenario json");
+    let load = |name: &str, duration: Option<f64>| {
+        let mut file: ScenarioFile =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(name)).expect("scenario"))
+                .expect("scenario json");
         if let (Some(d), Some(s)) = (duration, file.simulation.as_mut()) {
             s.duration_s = d;
             s.ramp_s = 0.0;
@@ -99,12 +101,19 @@ fn bench_time_domain(c: &mut Criterion) {
         let scenario = Scenario::new(&file, Some(&hull)).expect("scenario");
         (file, scenario)
     };
-    let (file, scenario) = load(None);
+    let (file, scenario) = load("paper_case_irregular.json", None);
     let db = ridecontrol::hydro::database(&scenario).expect("database");
+    let heave_pitch = [Objective::Heave, Objective::Pitch];
     let ev = TimeDomainEvaluator::new(db.clone(), &file, &scenario, None, Limits::default())
-        .expect("evaluator");
-    let (file1, scenario1) = load(Some(0.01));
+        .expect("evaluator")
+        .with_objectives(&heave_pitch);
+    let (file1, scenario1) = load("paper_case_irregular.json", Some(0.01));
     let ev1 = TimeDomainEvaluator::new(db, &file1, &scenario1, None, Limits::default())
+        .expect("evaluator")
+        .with_objectives(&heave_pitch);
+    let (file_fm, scenario_fm) = load("wpc_sea_state5_rcs.json", None);
+    let db_fm = ridecontrol::hydro::database(&scenario_fm).expect("database");
+    let ev_fm = TimeDomainEvaluator::new(db_fm, &file_fm, &scenario_fm, None, Limits::default())
         .expect("evaluator");
     let b = DesignBounds::default();
     let mut rng = Rng::new(7);
@@ -132,6 +141,13 @@ fn bench_time_domain(c: &mut Criterion) {
         bch.iter(|| {
             for d in &designs {
                 black_box(ev.response(d).expect("response"));
+            }
+        })
+    });
+    g.bench_function("20_designs_600s_serial_fluid_memory_all_metrics", |bch| {
+        bch.iter(|| {
+            for d in &designs {
+                black_box(ev_fm.response(d).expect("response"));
             }
         })
     });

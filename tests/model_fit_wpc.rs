@@ -144,15 +144,7 @@ fn wpc_fn04_head_seas_fluid_memory_steady_state_matches_strip_raos_below_twin_hu
     let (plant, rep) = fluid_memory(&db, &FitOptions::default(), &[]).unwrap();
     print_report(&rep);
     // timedomain.md §7.3 on the real data
-    for k in &rep.kernels {
-        assert!(k.r2_a >= 0.99 && k.r2_b >= 0.99, "{k:?}");
-        assert!(k.poles.iter().all(|p| p[0] < -1e-3), "{k:?}");
-        if !k.name.starts_with("Z35") {
-            assert!(k.min_re_k_over_max_b >= -1e-6, "{k:?}");
-        }
-    }
-    assert!(rep.passive && rep.matrix_passivity_min_eig >= -1e-6);
-    assert!(rep.max_pole_real_rad_s < 0.0, "unstable plant: {rep:?}");
+    assert_fit_passes(&rep, 0.99);
     // pitch resonance of the strip RAOs (peak of |η5|/ζ over the database)
     let wn = (0..db.len())
         .map(|i| (db.omega_e_rad_s[i], database_rao(&db, i).unwrap()[1].norm()))
@@ -160,47 +152,7 @@ fn wpc_fn04_head_seas_fluid_memory_steady_state_matches_strip_raos_below_twin_hu
         .unwrap()
         .0;
     assert!((wn - 7.4).abs() < 0.2, "pitch resonance at {wn}");
-    let idx: Vec<usize> = (0..db.len())
-        .filter(|&i| db.omega_e_rad_s[i] <= 6.0)
-        .collect();
-    assert_eq!(idx.len(), 12);
-    for &i in &idx {
-        let we = db.omega_e_rad_s[i];
-        let got = steady_state(&plant, &db, i);
-        let fr = plant.wave_response(we, db.f3[i], db.f5[i]).unwrap();
-        let own = [fr[OUT_HEAVE], fr[OUT_PITCH]];
-        let raw = database_rao(&db, i).unwrap();
-        let near = (we.abs() / wn - 1.0).abs() <= 0.1;
-        for k in 0..2 {
-            let name = ["heave", "pitch"][k];
-            let e_own = (got[k].norm() / own[k].norm() - 1.0).abs();
-            let p_own = phase_deg(got[k], own[k]);
-            let e_raw = (got[k].norm() / raw[k].norm() - 1.0).abs();
-            let p_raw = phase_deg(got[k], raw[k]);
-            println!(
-                "ω_e {we:7.3} {name} |strip| {:.4}: vs own FRF {:6.3}% {:5.2}°, vs strip {:6.2}% {:5.2}°",
-                raw[k].norm(),
-                100.0 * e_own,
-                p_own,
-                100.0 * e_raw,
-                p_raw,
-            );
-            // against the plant's own frequency response: the integrator only
-            assert!(
-                e_own <= 0.005 && p_own <= 1.0,
-                "ω_e {we}: {name} vs own FRF"
-            );
-            // against the strip RAO the plant came from: fit + integrator
-            let tol = if near { 0.05 } else { 0.02 };
-            assert!(
-                e_raw <= tol && p_raw <= 3.0,
-                "ω_e {we}: {name} {} vs strip RAO {} ({:.2} %, {p_raw:.2}°)",
-                got[k],
-                raw[k],
-                100.0 * e_raw
-            );
-        }
-    }
+    assert_eq!(assert_item4(&plant, &db, (0.0, 6.0), wn), 12);
 }
 
 /// timedomain.md §7.3 on a fit report: R² of A and B at least `r2`, stable poles, passive

@@ -396,19 +396,24 @@ mod hook {
     }
 }
 
-/// Tracked outputs (wave parts evaluated with the phasor advance, `C x_h` cached) are bitwise
-/// the untracked ones, before, across and after the ramp's bank switch.
-#[test]
-fn tracked_outputs_equal_untracked_bitwise_through_the_ramp() {
-    let plant = oscillator(1.3, 0.1, 1.0);
-    let waves: Vec<WaveComponent> = (0..11)
+/// Eleven components of distinct frequencies and phases (the tracked/derived-channel tests).
+fn eleven_components() -> Vec<WaveComponent> {
+    (0..11)
         .map(|i| WaveComponent {
             omega_e_rad_s: 0.5 + 0.3 * i as f64,
             f3_n: Complex64::new(1.0, 0.1 * i as f64),
             f5_nm: Complex64::new(-0.2, 0.5),
             phase_rad: 0.7 * i as f64,
         })
-        .collect();
+        .collect()
+}
+
+/// Tracked outputs (wave parts evaluated with the phasor advance, `C x_h` cached) are bitwise
+/// the untracked ones, before, across and after the ramp's bank switch.
+#[test]
+fn tracked_outputs_equal_untracked_bitwise_through_the_ramp() {
+    let plant = oscillator(1.3, 0.1, 1.0);
+    let waves = eleven_components();
     let h = 0.01;
     let mut a = ExactStepper::new(&plant, h, &waves, 0.5, &[0.1, 0.0]).unwrap();
     let mut b = a.clone();
@@ -480,14 +485,7 @@ fn a_slowly_unstable_plant_stops_when_pitch_leaves_the_model_range() {
 #[test]
 fn derived_channels_combine_outputs_and_a_ramped_wave_channel() {
     let plant = oscillator(1.3, 0.1, 1.0);
-    let waves: Vec<WaveComponent> = (0..11)
-        .map(|i| WaveComponent {
-            omega_e_rad_s: 0.5 + 0.3 * i as f64,
-            f3_n: Complex64::new(1.0, 0.1 * i as f64),
-            f5_nm: Complex64::new(-0.2, 0.5),
-            phase_rad: 0.7 * i as f64,
-        })
-        .collect();
+    let waves = eleven_components();
     let c: Vec<Complex64> = (0..11)
         .map(|i| Complex64::from_polar(0.3 + 0.05 * i as f64, 0.4 * i as f64))
         .collect();

@@ -549,20 +549,9 @@ impl ActuatorSet {
         mode: LiftMode,
         out: &mut [SurfaceForce],
     ) -> (f64, f64) {
-        let (mut f3, mut f5) = (0.0, 0.0);
-        for (i, a) in self.actuators.iter().enumerate() {
-            let inflow = FoilInflow {
-                orbital_w_mps: orbital_w_mps.get(i).copied().unwrap_or(0.0),
-                ..*hull
-            };
-            let f = a.force(rho, speed_mps, &inflow, mode);
-            f3 += f.force_n;
-            f5 += f.moment_nm;
-            if let Some(o) = out.get_mut(i) {
-                *o = f;
-            }
-        }
-        (f3, f5)
+        let mut angles = [0.0; MAX_ACTUATORS];
+        self.angles_into(&mut angles);
+        self.forces_at(&angles, rho, speed_mps, hull, orbital_w_mps, mode, out)
     }
 
     /// Sum of the linear terms of all surfaces (added mass, damping, stiffness, control

@@ -662,7 +662,8 @@ impl LoopHook for ClosedLoop {
 
     fn fill_sample(&self, s: &mut Sample) {
         let acts = self.actuators.actuators();
-        self.ensure_actuator_slots(s);
+        // Command, actual angle, rate and flags as for a metrics sample; the rest below.
+        self.fill_sample_motion(s);
         let waves = |ch: &WaveChannel| -> f64 {
             self.bank.as_ref().map_or(0.0, |b| {
                 crate::waves::ramp_factor(self.t_s, self.ramp_s) * b.evaluate(ch)
@@ -697,15 +698,6 @@ impl LoopHook for ClosedLoop {
             };
             let full = a.force_at(delta, self.rho, self.speed_mps, &inflow, LiftMode::Full);
             let applied = self.forces[i];
-            out.command_rad = servo.limits().bias_rad + self.demand[i];
-            out.actual_rad = if now {
-                self.angles_now[i]
-            } else {
-                servo.angle_rad()
-            };
-            out.rate_rad_s = servo.rate_rad_s();
-            out.at_angle_limit = servo.at_angle_limit();
-            out.at_rate_limit = servo.at_rate_limit();
             out.alpha_eff_rad = applied.alpha_eff_rad;
             out.force_n = full.force_n;
             out.moment_nm = full.moment_nm;

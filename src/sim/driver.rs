@@ -206,6 +206,27 @@ const METRICS_OUTPUTS: [usize; 4] = [OUT_HEAVE, OUT_PITCH, OUT_HEAVE_ACC, OUT_PI
 /// stay 0).
 const HEAVE_PITCH_OUTPUTS: [usize; 2] = [OUT_HEAVE, OUT_PITCH];
 
+/// The outputs a [`SampleDetail::Motion`] sample is built from (every motion output).
+const MOTION_OUTPUTS: [usize; 6] = [
+    OUT_HEAVE,
+    OUT_PITCH,
+    OUT_HEAVE_VEL,
+    OUT_PITCH_RATE,
+    OUT_HEAVE_ACC,
+    OUT_PITCH_ACC,
+];
+
+/// The plant outputs a sample of `detail` reads (besides what the hook reads), in the order
+/// they are evaluated; a [`SampleDetail::Full`] sample also reads the radiation outputs.
+fn motion_outputs(detail: SampleDetail) -> &'static [usize] {
+    match detail {
+        SampleDetail::Step => &[],
+        SampleDetail::HeavePitch => &HEAVE_PITCH_OUTPUTS,
+        SampleDetail::Metrics => &METRICS_OUTPUTS,
+        SampleDetail::Motion | SampleDetail::Full => &MOTION_OUTPUTS,
+    }
+}
+
 /// The uncontrolled vessel: no external force.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct NoForces;
@@ -424,12 +445,7 @@ impl Simulation {
             SampleDetail::Step
         };
         let mut tracked = hook.prepare(&mut self.stepper, detail)?;
-        match detail {
-            SampleDetail::Step => {}
-            SampleDetail::HeavePitch => tracked.extend(HEAVE_PITCH_OUTPUTS),
-            SampleDetail::Metrics => tracked.extend(METRICS_OUTPUTS),
-            SampleDetail::Motion | SampleDetail::Full => tracked.extend(OUT_HEAVE..=OUT_PITCH_ACC),
-        }
+        tracked.extend(motion_outputs(detail));
         self.stepper.track_outputs(&tracked);
         // Steps until the next recorded one (a countdown: no division per step).
         let mut until_record = 0u64;
@@ -458,22 +474,8 @@ impl Simulation {
                         sample.step = k;
                         sample.t_s = t;
                     }
-                    SampleDetail::HeavePitch => {
-                        for j in HEAVE_PITCH_OUTPUTS {
-                            self.y[j] = self.stepper.output(j, &u);
-                        }
-                        self.fill_motion(&mut sample, k, t);
-                        hook.fill_sample_motion(&mut sample);
-                    }
-                    SampleDetail::Metrics => {
-                        for j in METRICS_OUTPUTS {
-                            self.y[j] = self.stepper.output(j, &u);
-                        }
-                        self.fill_motion(&mut sample, k, t);
-                        hook.fill_sample_motion(&mut sample);
-                    }
-                    SampleDetail::Motion => {
-                        for j in OUT_HEAVE..=OUT_PITCH_ACC {
+                    SampleDetail::HeavePitch | SampleDetail::Metrics | SampleDetail::Motion => {
+                        for &j in motion_outputs(detail) {
                             self.y[j] = self.stepper.output(j, &u);
                         }
                         self.fill_motion(&mut sample, k, t);

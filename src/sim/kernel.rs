@@ -968,3 +968,227 @@ pub(crate) fn plant_update_on(
 pub(crate) fn plant_update(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &mut [f64]) {
     plant_update_level(level(), phi, gamma, x, u, out)
 }
+
+// ---------------------------------------------------------------------------------------------
+// Modal plant update (the exact stepper's homogeneous part in its real block-diagonal modal
+// basis, `sim::stepper`): z ← e^{Λh} z + Γ_z u with Λ block diagonal, fused with the tracked
+// output rows `C_j V z` and the squared norm z·z.
+//
+// Layout: `coef` holds 4 arrays of `np` (a multiple of 4, here `padded(n)`): `a`, `b`, `g0`,
+// `g1`. Component `i` is updated as
+//     z'_i = fma(a_i, z_i, fma(b_i, z_{i^1}, fma(g0_i, u_0, g1_i · u_1)))
+// (`i^1` the other member of its pair: complex pairs occupy (2k, 2k+1); a real mode has
+// b_i = 0), from the old z only (a pair never straddles a group of 4, so the update runs in
+// place). Dot products (the tracked rows, the norm, `modal_dot`) use 4 lanes, lane `l`
+// accumulating `fma(c_i, z_i, acc)` over i ≡ l (mod 4) in increasing i, combined as
+// (l0 + l1) + (l2 + l3): the same bits on every instruction set and in the fused and the
+// stand-alone form.
+
+/// Lanes of the modal dot products.
+const MODAL_LANES: usize = 4;
+
+#[inline(always)]
+fn modal_combine(acc: &[f64; MODAL_LANES]) -> f64 {
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+fn modal_dot_base(c: &[f64], z: &[f64]) -> f64 {
+    let mut acc = [0.0f64; MODAL_LANES];
+    for (cc, zz) in c.chunks_exact(MODAL_LANES).zip(z.chunks_exact(MODAL_LANES)) {
+        for l in 0..MODAL_LANES {
+            acc[l] = cc[l].mul_add(zz[l], acc[l]);
+        }
+    }
+    modal_combine(&acc)
+}
+
+fn modal_step_base(coef: &[f64], z: &mut [f64], u: [f64; 2], c: &[f64], cx: &mut [f64]) -> f64 {
+    let np = z.len();
+    let (a, rest) = coef.split_at(np);
+    let (b, rest) = rest.split_at(np);
+    let (g0, g1) = rest.split_at(np);
+    let m = cx.len();
+    let mut acc = [[0.0f64; MODAL_LANES]; 8];
+    let mut nacc = [0.0f64; MODAL_LANES];
+    for v in (0..np).step_by(MODAL_LANES) {
+        let old = [z[v], z[v + 1], z[v + 2], z[v + 3]];
+        for l in 0..MODAL_LANES {
+            let i = v + l;
+            let t = g0[i].mul_add(u[0], g1[i] * u[1]);
+            let t = b[i].mul_add(old[l ^ 1], t);
+            let t = a[i].mul_add(old[l], t);
+            z[i] = t;
+            for (j, aj) in acc.iter_mut().enumerate().take(m) {
+                aj[l] = c[j * np + i].mul_add(t, aj[l]);
+            }
+            nacc[l] = t.mul_add(t, nacc[l]);
+        }
+    }
+    for (o, aj) in cx.iter_mut().zip(&acc) {
+        *o = modal_combine(aj);
+    }
+    modal_combine(&nacc)
+}
+
+#[cfg(target_arch = "x86_64")]
+mod modal_avx2 {
+    use super::*;
+
+    /// (l0 + l1) + (l2 + l3) of a register.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn reduce(a: __m256d) -> f64 {
+        let t = _mm256_add_pd(a, _mm256_permute_pd::<0b0101>(a));
+        let u = _mm256_add_pd(t, _mm256_permute2f128_pd::<1>(t, t));
+        _mm256_cvtsd_f64(u)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn dot(c: &[f64], z: &[f64]) -> f64 {
+        let n = c.len().min(z.len()) / MODAL_LANES * MODAL_LANES;
+        let mut acc = _mm256_setzero_pd();
+        for v in (0..n).step_by(MODAL_LANES) {
+            // SAFETY: v + 4 ≤ n ≤ both lengths.
+            unsafe {
+                acc = _mm256_fmadd_pd(
+                    _mm256_loadu_pd(c.as_ptr().add(v)),
+                    _mm256_loadu_pd(z.as_ptr().add(v)),
+                    acc,
+                );
+            }
+        }
+        reduce(acc)
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn step<const M: usize>(
+        coef: &[f64],
+        z: &mut [f64],
+        u: [f64; 2],
+        c: &[f64],
+        cx: &mut [f64],
+    ) -> f64 {
+        let np = z.len();
+        let (u0, u1) = (_mm256_set1_pd(u[0]), _mm256_set1_pd(u[1]));
+        let mut acc = [_mm256_setzero_pd(); M];
+        let mut nacc = _mm256_setzero_pd();
+        let (pa, pz, pc) = (coef.as_ptr(), z.as_mut_ptr(), c.as_ptr());
+        for v in (0..np).step_by(MODAL_LANES) {
+            // SAFETY: the caller checked coef ≥ 4 np, c ≥ M np and np % 4 == 0.
+            unsafe {
+                let zv = _mm256_loadu_pd(pz.add(v));
+                let zs = _mm256_permute_pd::<0b0101>(zv);
+                let t = _mm256_mul_pd(_mm256_loadu_pd(pa.add(3 * np + v)), u1);
+                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(2 * np + v)), u0, t);
+                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(np + v)), zs, t);
+                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(v)), zv, t);
+                _mm256_storeu_pd(pz.add(v), t);
+                for (j, aj) in acc.iter_mut().enumerate() {
+                    *aj = _mm256_fmadd_pd(_mm256_loadu_pd(pc.add(j * np + v)), t, *aj);
+                }
+                nacc = _mm256_fmadd_pd(t, t, nacc);
+            }
+        }
+        for (o, aj) in cx.iter_mut().zip(acc) {
+            *o = reduce(aj);
+        }
+        reduce(nacc)
+    }
+}
+
+#[inline]
+fn modal_step_level(
+    level: u8,
+    coef: &[f64],
+    z: &mut [f64],
+    u: [f64; 2],
+    c: &[f64],
+    cx: &mut [f64],
+) -> f64 {
+    let np = z.len();
+    let m = cx.len();
+    assert!(
+        np % MODAL_LANES == 0 && coef.len() >= 4 * np && c.len() >= m * np && m <= 8,
+        "modal_step: z not padded to 4, coefficients or {m} tracked rows shorter than the layout"
+    );
+    #[cfg(target_arch = "x86_64")]
+    if level >= 2 {
+        // SAFETY: AVX2 and FMA are present (levels 2 and 3); lengths checked above.
+        return unsafe {
+            match m {
+                0 => modal_avx2::step::<0>(coef, z, u, c, cx),
+                1 => modal_avx2::step::<1>(coef, z, u, c, cx),
+                2 => modal_avx2::step::<2>(coef, z, u, c, cx),
+                3 => modal_avx2::step::<3>(coef, z, u, c, cx),
+                4 => modal_avx2::step::<4>(coef, z, u, c, cx),
+                5 => modal_avx2::step::<5>(coef, z, u, c, cx),
+                6 => modal_avx2::step::<6>(coef, z, u, c, cx),
+                7 => modal_avx2::step::<7>(coef, z, u, c, cx),
+                _ => modal_avx2::step::<8>(coef, z, u, c, cx),
+            }
+        };
+    }
+    let _ = level;
+    modal_step_base(coef, z, u, c, cx)
+}
+
+/// The modal plant update in place (layout and summation order in the comment above this
+/// section): `z ← e^{Λh} z + Γ_z u`, then `cx[j] ← Σ_i c[j np + i] z_i` for the `cx.len()`
+/// (≤ 8) packed rows of `c` (each of length `np = z.len()`, a multiple of 4) and the return
+/// value `Σ_i z_i²`, all at the new z. Panics on a layout mismatch.
+#[inline]
+pub(crate) fn modal_step(
+    coef: &[f64],
+    z: &mut [f64],
+    u: [f64; 2],
+    c: &[f64],
+    cx: &mut [f64],
+) -> f64 {
+    modal_step_level(level(), coef, z, u, c, cx)
+}
+
+/// [`modal_step`] with the implementation `isa` (the baseline if not [`supported`]; AVX-512
+/// runs the AVX2 body).
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn modal_step_on(
+    isa: Isa,
+    coef: &[f64],
+    z: &mut [f64],
+    u: [f64; 2],
+    c: &[f64],
+    cx: &mut [f64],
+) -> f64 {
+    modal_step_level(checked(isa), coef, z, u, c, cx)
+}
+
+#[inline]
+fn modal_dot_level(level: u8, c: &[f64], z: &[f64]) -> f64 {
+    assert!(
+        c.len() == z.len() && z.len() % MODAL_LANES == 0,
+        "modal_dot: lengths {} and {} (equal multiples of 4 expected)",
+        c.len(),
+        z.len()
+    );
+    #[cfg(target_arch = "x86_64")]
+    if level >= 2 {
+        // SAFETY: AVX2 and FMA are present; lengths checked.
+        return unsafe { modal_avx2::dot(c, z) };
+    }
+    let _ = level;
+    modal_dot_base(c, z)
+}
+
+/// `Σ_i c_i z_i` in the modal lane order: bitwise the value [`modal_step`] returns for the
+/// same row. Panics unless both lengths are the same multiple of 4.
+#[inline]
+pub(crate) fn modal_dot(c: &[f64], z: &[f64]) -> f64 {
+    modal_dot_level(level(), c, z)
+}
+
+/// [`modal_dot`] with the implementation `isa`.
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn modal_dot_on(isa: Isa, c: &[f64], z: &[f64]) -> f64 {
+    modal_dot_level(checked(isa), c, z)
+}

@@ -52,7 +52,7 @@
 //!   Nyquist limit the sampled outputs alias.
 
 use super::kernel;
-use crate::model::expm::{zoh, ExpmError};
+use crate::model::expm::{real_modal, zoh, ExpmError, RealModal};
 use crate::model::Plant;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -157,8 +157,17 @@ pub trait Stepper {
     fn state(&self, x: &mut [f64]);
     /// The wave force and moment at t_k (ramp included) [N, N·m].
     fn wave_force(&self) -> [f64; 2];
-    /// A cheap norm whose growth signals divergence (exact: homogeneous part; RK4: state).
+    /// A cheap norm whose growth signals divergence (RK4: ‖x‖₂; exact, dense form: ‖x_h‖₂
+    /// of the homogeneous part; exact, modal form: ‖z‖₂ ≥ ‖x_h‖₂, see
+    /// [`ExactStepper`]'s module docs).
     fn divergence_norm(&self) -> f64;
+    /// Whether the run has diverged past `limit`: the quantity `divergence_norm` bounds
+    /// (‖x‖₂ for RK4, ‖x_h‖₂ for the exact stepper) is NaN or above `limit`. The exact
+    /// stepper decides it without a square root and exactly in the modal form too.
+    fn diverged(&self, limit: f64) -> bool {
+        let nrm = self.divergence_norm();
+        nrm.is_nan() || nrm > limit
+    }
     /// Ask for the wave parts of these outputs (indices into `Plant::output_names`, at most
     /// 8; later ones are ignored) to be evaluated in the same pass as each step's phasor
     /// advance, so `output` on them costs one dot product over the states only. The values
@@ -382,8 +391,15 @@ impl Bank {
         )
     }
 
-    /// Build from (ω, q) pairs at time t0.
-    fn new(plant: &Plant, h: f64, t0: f64, comps: &[Sinusoid]) -> Result<Self, StepError> {
+    /// Build from (ω, q) pairs at time t0; the state channels are in the stepper's
+    /// coordinates (`solver`'s: modal or the plant's own).
+    fn new(
+        solver: &ResponseSolver,
+        plant: &Plant,
+        h: f64,
+        t0: f64,
+        comps: &[Sinusoid],
+    ) -> Result<Self, StepError> {
         let n = plant.n_states();
         let p = plant.n_outputs();
         let nc = comps.len();
@@ -406,7 +422,6 @@ impl Bank {
             packed_im: kernel::AlignedVec::default(),
             tracked: Vec::new(),
         };
-        let solver = ResponseSolver::new(plant);
         let mut x = vec![Complex64::default(); n];
         let mut y = vec![Complex64::default(); p];
         for (i, (w, q)) in comps.iter().enumerate() {
@@ -526,18 +541,50 @@ impl Bank {
     }
 }
 
-/// The steady-state response `X = (iωI − A)⁻¹ B q`, `Y = C X + D q` of one sinusoid (one
-/// complex LU solve per component).
-struct ResponseSolver {
-    ac: nalgebra::DMatrix<Complex64>,
-    bc: nalgebra::DMatrix<Complex64>,
+/// The steady-state response `X = (iωI − A)⁻¹ B q`, `Y = C X + D q` of one sinusoid.
+///
+/// - `Dense`: one complex LU solve per sinusoid, X in the plant's coordinates (O(n³) each).
+/// - `Modal`: in the modal basis of [`Modal`], `X_z = (iωI − Λ)⁻¹ V⁻¹B q` block by block
+///   (O(n)), `Y = (C V) X_z + D q` (O(p n)): for a pair block `[[σ, ω], [−ω, σ]]` with
+///   α = iν − σ, `(iνI − Λ_k)⁻¹ = [[α, ω], [−ω, α]] / ((α + iω)(α − iω))` (the factored
+///   determinant α² + ω² has no cancellation at resonance ν ≈ ω).
+enum ResponseSolver {
+    Dense {
+        ac: nalgebra::DMatrix<Complex64>,
+        bc: nalgebra::DMatrix<Complex64>,
+    },
+    Modal {
+        pairs: usize,
+        /// One eigenvalue per block (see [`RealModal`]).
+        lambda: Vec<Complex64>,
+        /// V⁻¹B, n rows of 2.
+        bz: Vec<[f64; 2]>,
+        /// C V, p rows of n (row-major).
+        cv: Vec<f64>,
+    },
 }
 
 impl ResponseSolver {
-    fn new(plant: &Plant) -> Self {
-        Self {
-            ac: plant.a.map(|v| Complex64::new(-v, 0.0)),
-            bc: plant.b.map(|v| Complex64::new(v, 0.0)),
+    fn new(plant: &Plant, modal: Option<&RealModal>) -> Self {
+        match modal {
+            None => Self::Dense {
+                ac: plant.a.map(|v| Complex64::new(-v, 0.0)),
+                bc: plant.b.map(|v| Complex64::new(v, 0.0)),
+            },
+            Some(m) => {
+                let bz = &m.v_inv * &plant.b;
+                let cv = &plant.c * &m.v;
+                let mut cvr = Vec::with_capacity(cv.len());
+                for i in 0..cv.nrows() {
+                    cvr.extend(cv.row(i).iter());
+                }
+                Self::Modal {
+                    pairs: m.pairs,
+                    lambda: m.lambda.clone(),
+                    bz: (0..bz.nrows()).map(|i| [bz[(i, 0)], bz[(i, 1)]]).collect(),
+                    cv: cvr,
+                }
+            }
         }
     }
 
@@ -550,24 +597,69 @@ impl ResponseSolver {
         y: &mut [Complex64],
     ) -> Result<(), StepError> {
         let n = plant.n_states();
-        let mut m = self.ac.clone();
-        for j in 0..n {
-            m[(j, j)] += Complex64::new(0.0, w);
-        }
-        let qv = nalgebra::DVector::from_vec(vec![q[0], q[1]]);
-        let rhs = &self.bc * &qv;
-        let sol = m
-            .lu()
-            .solve(&rhs)
-            .filter(|x| x.iter().all(|v| v.re.is_finite() && v.im.is_finite()))
-            .ok_or(StepError::Resonant { omega_e_rad_s: w })?;
-        x.copy_from_slice(sol.as_slice());
-        for (j, yj) in y.iter_mut().enumerate() {
-            let mut acc = plant.d[(j, 0)] * q[0] + plant.d[(j, 1)] * q[1];
-            for (k, xk) in x.iter().enumerate() {
-                acc += plant.c[(j, k)] * xk;
+        let resonant = StepError::Resonant { omega_e_rad_s: w };
+        match self {
+            Self::Dense { ac, bc } => {
+                let mut m = ac.clone();
+                for j in 0..n {
+                    m[(j, j)] += Complex64::new(0.0, w);
+                }
+                let qv = nalgebra::DVector::from_vec(vec![q[0], q[1]]);
+                let rhs = bc * &qv;
+                let sol = m
+                    .lu()
+                    .solve(&rhs)
+                    .filter(|x| x.iter().all(|v| v.re.is_finite() && v.im.is_finite()))
+                    .ok_or(resonant)?;
+                x.copy_from_slice(sol.as_slice());
+                for (j, yj) in y.iter_mut().enumerate() {
+                    let mut acc = plant.d[(j, 0)] * q[0] + plant.d[(j, 1)] * q[1];
+                    for (k, xk) in x.iter().enumerate() {
+                        acc += plant.c[(j, k)] * xk;
+                    }
+                    *yj = acc;
+                }
             }
-            *yj = acc;
+            Self::Modal {
+                pairs,
+                lambda,
+                bz,
+                cv,
+            } => {
+                let r = |i: usize| q[0] * bz[i][0] + q[1] * bz[i][1];
+                let iw = Complex64::new(0.0, w);
+                for (k, l) in lambda.iter().enumerate() {
+                    if k < *pairs {
+                        let (i0, i1) = (2 * k, 2 * k + 1);
+                        let alpha = iw - l.re;
+                        let om = Complex64::new(0.0, l.im);
+                        let det = (alpha + om) * (alpha - om);
+                        if det.norm_sqr() == 0.0 {
+                            return Err(resonant);
+                        }
+                        let (r0, r1) = (r(i0), r(i1));
+                        x[i0] = (alpha * r0 + r1 * l.im) / det;
+                        x[i1] = (alpha * r1 - r0 * l.im) / det;
+                    } else {
+                        let i = k + pairs;
+                        let den = iw - l;
+                        if den.norm_sqr() == 0.0 {
+                            return Err(resonant);
+                        }
+                        x[i] = r(i) / den;
+                    }
+                }
+                if x.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+                    return Err(resonant);
+                }
+                for (j, yj) in y.iter_mut().enumerate() {
+                    let mut acc = plant.d[(j, 0)] * q[0] + plant.d[(j, 1)] * q[1];
+                    for (k, xk) in x.iter().enumerate() {
+                        acc += xk * cv[j * n + k];
+                    }
+                    *yj = acc;
+                }
+            }
         }
         Ok(())
     }
@@ -594,6 +686,43 @@ fn banks(waves: &[WaveComponent], ramp_s: f64) -> (Vec<Sinusoid>, Vec<Sinusoid>)
     (ramp, plain)
 }
 
+/// The largest cond₁(V) for which the exact stepper runs in the modal basis (module docs,
+/// "Modal form"): the modal form is a backward-stable change of basis only up to a relative
+/// error of about cond(V)·u ≈ 1e6 × 1.1e-16 ≈ 1e-10 in A, the tolerance of the exact
+/// discretisation itself (timedomain.md §7 item 10); above it the dense form is used.
+pub const MAX_MODAL_COND: f64 = 1e6;
+
+/// The largest relative residual ‖A V − V Λ‖₁ / (‖A‖₁ ‖V‖₁) accepted from the modal
+/// decomposition (a healthy one is a few u ≈ 1e-16).
+const MAX_MODAL_RESIDUAL: f64 = 1e-12;
+
+/// The homogeneous update of the exact stepper.
+#[derive(Debug, Clone)]
+enum Linear {
+    /// x_h ← Φ x_h + Γ u in the plant's coordinates (Φ, Γ in the `kernel::pad_columns`
+    /// layout).
+    Dense {
+        phi: Vec<f64>,
+        gamma: Vec<f64>,
+        scratch: Vec<f64>,
+    },
+    /// z ← e^{Λh} z + Γ_z u in the modal basis, x_h = V z (see `kernel::modal_step`).
+    Modal {
+        /// `kernel::modal_step` coefficients (a, b, g0, g1; 4 × padded(n)).
+        coef: kernel::AlignedVec,
+        /// V (n × n), ‖V‖₂ ≤ 1.
+        v: DMatrix<f64>,
+        /// The tracked outputs' rows of C V, packed (one row of padded(n) per output).
+        tracked_c: kernel::AlignedVec,
+        /// z·z after the last update.
+        znorm2: f64,
+        /// τ² for [`Stepper::divergence_norm`]: τ = max(1, ‖x0‖₂ + Σ_i |X_i|).
+        tau2: f64,
+        /// Σ_i |X_i| of the plain bank ([`ExactStepper::particular_bound`]).
+        bound: f64,
+    },
+}
+
 /// Exact (matrix-exponential) stepper; see the module docs.
 #[derive(Debug, Clone)]
 pub struct ExactStepper {
@@ -602,14 +731,16 @@ pub struct ExactStepper {
     h: f64,
     k: u64,
     ramp_steps: u64,
-    /// Φ, column-major, columns zero-padded to `kernel::padded(n)` rows.
-    phi: Vec<f64>,
-    /// Γ, column-major (2 columns), padded like Φ.
-    gamma: Vec<f64>,
+    lin: Linear,
+    /// Row stride of `c`: n (dense) or padded(n) (modal).
+    cs: usize,
+    /// Output rows in the stepper's coordinates: C (dense) or C V (modal), zero-padded to
+    /// `cs`; derived channels appended.
     c: Vec<f64>,
     d: Vec<f64>,
+    /// The homogeneous part in the stepper's coordinates (x_h, or z zero-padded to
+    /// padded(n)).
     xh: Vec<f64>,
-    scratch: Vec<f64>,
     ramp_bank: Bank,
     plain: Bank,
     /// Tracked output indices (see [`Stepper::track_outputs`]).
@@ -618,6 +749,60 @@ pub struct ExactStepper {
     track_pos: Vec<u8>,
     /// `C_j x_h` of the tracked outputs at the current step.
     tracked_cx: Vec<f64>,
+}
+
+/// φ₁(z) = (e^z − 1)/z (1 at 0), with e^z − 1 formed from `exp_m1` without cancellation.
+fn phi1(z: Complex64) -> Complex64 {
+    if z.re == 0.0 && z.im == 0.0 {
+        return Complex64::new(1.0, 0.0);
+    }
+    let (s, c) = z.im.sin_cos();
+    let half = (0.5 * z.im).sin();
+    let num = Complex64::new(z.re.exp_m1() * c - 2.0 * half * half, z.re.exp() * s);
+    num / z
+}
+
+/// The `kernel::modal_step` coefficients of the modal form `m` at step h: e^{Λh} as (a, b)
+/// and Γ_z = h φ₁(Λh) V⁻¹B as (g0, g1), each padded to `np`. A pair block
+/// Λ_k = [[σ, ω], [−ω, σ]] is σI + ωJ with J² = −I, so f(Λ_k h) = Re f(λh) I + Im f(λh) J
+/// for any analytic f: e^{Λ_k h} = e^{σh}[[cos ωh, sin ωh], [−sin ωh, cos ωh]].
+fn modal_coefficients(m: &RealModal, b: &DMatrix<f64>, h: f64, np: usize) -> kernel::AlignedVec {
+    let bz = &m.v_inv * b;
+    let mut coef = kernel::AlignedVec::zeros(4 * np);
+    for (k, l) in m.lambda.iter().enumerate() {
+        let f = phi1(*l * h) * h;
+        if k < m.pairs {
+            let (i0, i1) = (2 * k, 2 * k + 1);
+            let e = (l.re * h).exp();
+            let (sn, cs) = (l.im * h).sin_cos();
+            coef[i0] = e * cs;
+            coef[i1] = e * cs;
+            coef[np + i0] = e * sn;
+            coef[np + i1] = -e * sn;
+            for col in 0..2 {
+                coef[(2 + col) * np + i0] = f.re * bz[(i0, col)] + f.im * bz[(i1, col)];
+                coef[(2 + col) * np + i1] = -f.im * bz[(i0, col)] + f.re * bz[(i1, col)];
+            }
+        } else {
+            let i = k + m.pairs;
+            coef[i] = (l.re * h).exp();
+            for col in 0..2 {
+                coef[(2 + col) * np + i] = f.re * bz[(i, col)];
+            }
+        }
+    }
+    coef
+}
+
+/// Row-major copy of `m` with every row zero-padded to `stride`.
+fn rows_padded(m: &DMatrix<f64>, stride: usize) -> Vec<f64> {
+    let mut v = vec![0.0; m.nrows() * stride];
+    for i in 0..m.nrows() {
+        for (o, x) in v[i * stride..].iter_mut().zip(m.row(i).iter()) {
+            *o = *x;
+        }
+    }
+    v
 }
 
 const NOT_TRACKED: u8 = u8::MAX;
@@ -649,7 +834,8 @@ fn check_inputs(
 impl ExactStepper {
     /// Build for `plant` at step `h_s` with the given wave components, a start-up ramp of
     /// `ramp_s` seconds (rounded to whole steps; 0 = none) and initial state `x0` (length
-    /// n_states, or empty for rest).
+    /// n_states, or empty for rest). Runs in the modal basis when A has a usable one
+    /// ([`MAX_MODAL_COND`]), else in the dense form ([`ExactStepper::is_modal`]).
     pub fn new(
         plant: &Plant,
         h_s: f64,
@@ -657,19 +843,69 @@ impl ExactStepper {
         ramp_s: f64,
         x0: &[f64],
     ) -> Result<Self, StepError> {
+        let modal = real_modal(&plant.a)
+            .filter(|m| m.cond1 <= MAX_MODAL_COND && m.residual <= MAX_MODAL_RESIDUAL);
+        Self::build(plant, h_s, waves, ramp_s, x0, modal)
+    }
+
+    /// As [`ExactStepper::new`], always in the dense form (Φ = e^{Ah} by Padé, one LU solve
+    /// per sinusoid): the reference the modal form is tested against.
+    pub fn new_dense(
+        plant: &Plant,
+        h_s: f64,
+        waves: &[WaveComponent],
+        ramp_s: f64,
+        x0: &[f64],
+    ) -> Result<Self, StepError> {
+        Self::build(plant, h_s, waves, ramp_s, x0, None)
+    }
+
+    fn build(
+        plant: &Plant,
+        h_s: f64,
+        waves: &[WaveComponent],
+        ramp_s: f64,
+        x0: &[f64],
+        modal: Option<RealModal>,
+    ) -> Result<Self, StepError> {
         let n = check_inputs(plant, h_s, waves, ramp_s, x0, false)?;
         let ramp_steps = (ramp_s / h_s).round() as u64;
         let ramp_s = ramp_steps as f64 * h_s;
-        let (phi, gamma) = zoh(&plant.a, &plant.b, h_s)?;
+        let solver = ResponseSolver::new(plant, modal.as_ref());
         let (rc, pc) = banks(waves, ramp_s);
-        let ramp_bank = Bank::new(plant, h_s, 0.0, if ramp_steps > 0 { &rc } else { &[] })?;
-        let plain = Bank::new(plant, h_s, 0.0, &pc)?;
-        let row_major = |m: &DMatrix<f64>| {
-            let mut v = Vec::with_capacity(m.len());
-            for i in 0..m.nrows() {
-                v.extend(m.row(i).iter());
+        let ramp_bank = Bank::new(
+            &solver,
+            plant,
+            h_s,
+            0.0,
+            if ramp_steps > 0 { &rc } else { &[] },
+        )?;
+        let plain = Bank::new(&solver, plant, h_s, 0.0, &pc)?;
+        let x0v = nalgebra::DVector::from_fn(n, |j, _| x0.get(j).copied().unwrap_or(0.0));
+        let x0v_norm = x0v.norm();
+        let (lin, cs, c, x0b) = match modal {
+            None => {
+                let (phi, gamma) = zoh(&plant.a, &plant.b, h_s)?;
+                let lin = Linear::Dense {
+                    phi: kernel::pad_columns(phi.as_slice(), n),
+                    gamma: kernel::pad_columns(gamma.as_slice(), n),
+                    scratch: vec![0.0; n],
+                };
+                (lin, n, rows_padded(&plant.c, n), x0v)
             }
-            v
+            Some(m) => {
+                let np = kernel::padded(n);
+                let lin = Linear::Modal {
+                    coef: modal_coefficients(&m, &plant.b, h_s, np),
+                    v: m.v.clone(),
+                    tracked_c: kernel::AlignedVec::default(),
+                    znorm2: 0.0,
+                    tau2: 0.0,
+                    bound: 0.0,
+                };
+                let cv = &plant.c * &m.v;
+                (lin, np, rows_padded(&cv, np), &m.v_inv * x0v)
+            }
         };
         let mut s = ExactStepper {
             n,
@@ -677,19 +913,18 @@ impl ExactStepper {
             h: h_s,
             k: 0,
             ramp_steps,
-            phi: kernel::pad_columns(phi.as_slice(), n),
-            gamma: kernel::pad_columns(gamma.as_slice(), n),
-            c: row_major(&plant.c),
-            d: row_major(&plant.d),
-            xh: vec![0.0; n],
-            scratch: vec![0.0; n],
+            lin,
+            cs,
+            c,
+            d: rows_padded(&plant.d, 2),
+            xh: vec![0.0; cs],
             ramp_bank,
             plain,
             tracked: Vec::new(),
             track_pos: vec![NOT_TRACKED; plant.n_outputs()],
             tracked_cx: Vec::new(),
         };
-        // x_h(0) = x0 − x_p(0).
+        // x_h(0) = x0 − x_p(0) (in the stepper's coordinates).
         let xp0: Vec<f64> = {
             let bank = s.active();
             (0..n)
@@ -697,7 +932,16 @@ impl ExactStepper {
                 .collect()
         };
         for (j, xp) in xp0.iter().enumerate() {
-            s.xh[j] = x0.get(j).copied().unwrap_or(0.0) - xp;
+            s.xh[j] = x0b[j] - xp;
+        }
+        s.refresh_norm();
+        if let Linear::Modal { v, .. } = &s.lin {
+            let bound = modal_amplitude_sum(&s.plain, v, n);
+            let tau = (x0v_norm + bound).max(1.0);
+            if let Linear::Modal { tau2, bound: b, .. } = &mut s.lin {
+                *tau2 = tau * tau;
+                *b = bound;
+            }
         }
         Ok(s)
     }
@@ -720,12 +964,44 @@ impl ExactStepper {
         self.h
     }
 
+    /// Whether the stepper runs in the modal basis (else the dense form).
+    pub fn is_modal(&self) -> bool {
+        matches!(self.lin, Linear::Modal { .. })
+    }
+
+    /// `C_j x_h` of one output row (bitwise what the step's tracked evaluation gives).
+    #[inline]
+    fn cx(&self, j: usize) -> f64 {
+        let row = &self.c[j * self.cs..(j + 1) * self.cs];
+        match self.lin {
+            Linear::Dense { .. } => dot(row, &self.xh),
+            Linear::Modal { .. } => kernel::modal_dot(row, &self.xh),
+        }
+    }
+
     /// `C_j x_h` of every tracked output (bitwise the `dot` the untracked path uses).
     #[inline]
     fn refresh_cx(&mut self) {
-        let n = self.n;
-        for (cx, &j) in self.tracked_cx.iter_mut().zip(&self.tracked) {
-            *cx = dot(&self.c[j * n..(j + 1) * n], &self.xh);
+        for t in 0..self.tracked.len() {
+            self.tracked_cx[t] = self.cx(self.tracked[t]);
+        }
+    }
+
+    /// The modal form's z·z after x_h changed outside the kernel.
+    fn refresh_norm(&mut self) {
+        if let Linear::Modal { znorm2, .. } = &mut self.lin {
+            *znorm2 = self.xh.iter().map(|v| v * v).sum();
+        }
+    }
+
+    /// ‖x_h‖₂ exactly (in the modal form ‖V z‖₂, an n × n product).
+    fn xh_norm(&self) -> f64 {
+        match &self.lin {
+            Linear::Dense { .. } => dot(&self.xh, &self.xh).sqrt(),
+            Linear::Modal { v, .. } => {
+                let z = nalgebra::DVectorView::from_slice(&self.xh[..self.n], self.n);
+                (v * z).norm()
+            }
         }
     }
 
@@ -733,18 +1009,43 @@ impl ExactStepper {
     #[inline(never)]
     fn output_untracked(&self, j: usize, u: &[f64]) -> f64 {
         let bank = self.active();
-        let n = self.n;
-        let row = &self.c[j * n..(j + 1) * n];
-        let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + dot(row, &self.xh);
+        let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + self.cx(j);
         acc + bank.eval(&bank.y_re, &bank.y_im, j)
     }
 
     /// Σ_i |X_i| over the plain (post-ramp) bank, X_i = (iω_iI − A)⁻¹ B q_i: a bound on the
     /// steady wave response (the same quantity as [`crate::sim::particular_bound`], from the
-    /// bank already solved).
+    /// bank already solved; in the modal form X_i = V X_z,i).
     pub fn particular_bound(&self) -> f64 {
-        self.plain.amplitude_sum(self.n)
+        match &self.lin {
+            Linear::Dense { .. } => self.plain.amplitude_sum(self.n),
+            Linear::Modal { bound, .. } => *bound,
+        }
     }
+}
+
+/// Σ_i |V X_z,i| over the bank's components (modal state channels mapped back to x).
+fn modal_amplitude_sum(bank: &Bank, v: &DMatrix<f64>, n: usize) -> f64 {
+    let ncp = bank.ncp;
+    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+    let mut total = 0.0;
+    for i in 0..bank.len() {
+        re.iter_mut().for_each(|x| *x = 0.0);
+        im.iter_mut().for_each(|x| *x = 0.0);
+        for k in 0..n {
+            let (a, b) = (bank.x_re[k * ncp + i], bank.x_im[k * ncp + i]);
+            for (row, (r, m)) in re.iter_mut().zip(im.iter_mut()).enumerate() {
+                let vk = v[(row, k)];
+                *r += vk * a;
+                *m += vk * b;
+            }
+        }
+        let nx = re.iter().chain(&im).map(|x| x * x).sum::<f64>().sqrt();
+        if nx.is_finite() {
+            total += nx;
+        }
+    }
+    total
 }
 
 impl Stepper for ExactStepper {
@@ -752,16 +1053,33 @@ impl Stepper for ExactStepper {
     fn step(&mut self, u: &[f64]) {
         let n = self.n;
         let (u0, u1) = (u[0], u[1]);
-        // x_h ← Φ x_h + Γ u (padded column-major Φ, Γ; fixed order on every ISA).
-        kernel::plant_update(
-            &self.phi,
-            &self.gamma,
-            &self.xh,
-            [u0, u1],
-            &mut self.scratch,
-        );
-        std::mem::swap(&mut self.xh, &mut self.scratch);
-        self.refresh_cx();
+        match &mut self.lin {
+            Linear::Dense {
+                phi,
+                gamma,
+                scratch,
+            } => {
+                // x_h ← Φ x_h + Γ u (padded column-major Φ, Γ; fixed order on every ISA).
+                kernel::plant_update(phi, gamma, &self.xh, [u0, u1], scratch);
+                std::mem::swap(&mut self.xh, scratch);
+                self.refresh_cx();
+            }
+            Linear::Modal {
+                coef,
+                tracked_c,
+                znorm2,
+                ..
+            } => {
+                // z ← e^{Λh} z + Γ_z u, the tracked C_j V z and z·z in one pass.
+                *znorm2 = kernel::modal_step(
+                    coef,
+                    &mut self.xh,
+                    [u0, u1],
+                    tracked_c,
+                    &mut self.tracked_cx,
+                );
+            }
+        }
         if self.k < self.ramp_steps {
             self.ramp_bank.advance();
         } else {
@@ -787,6 +1105,7 @@ impl Stepper for ExactStepper {
                 self.xh[j] += r - q;
             }
             self.refresh_cx();
+            self.refresh_norm();
         }
     }
 
@@ -831,6 +1150,14 @@ impl Stepper for ExactStepper {
         }
         self.ramp_bank.set_tracked(&list);
         self.plain.set_tracked(&list);
+        if let Linear::Modal { tracked_c, .. } = &mut self.lin {
+            let cs = self.cs;
+            let mut packed = Vec::with_capacity(list.len() * cs);
+            for &j in &list {
+                packed.extend_from_slice(&self.c[j * cs..(j + 1) * cs]);
+            }
+            *tracked_c = packed.into();
+        }
         self.tracked = list;
         self.tracked_cx = vec![0.0; self.tracked.len()];
         self.refresh_cx();
@@ -838,8 +1165,22 @@ impl Stepper for ExactStepper {
 
     fn state(&self, x: &mut [f64]) {
         let bank = self.active();
-        for (j, xj) in x.iter_mut().enumerate().take(self.n) {
-            *xj = self.xh[j] + bank.eval(&bank.x_re, &bank.x_im, j);
+        let n = self.n;
+        match &self.lin {
+            Linear::Dense { .. } => {
+                for (j, xj) in x.iter_mut().enumerate().take(n) {
+                    *xj = self.xh[j] + bank.eval(&bank.x_re, &bank.x_im, j);
+                }
+            }
+            Linear::Modal { v, .. } => {
+                let w = nalgebra::DVector::from_fn(n, |j, _| {
+                    self.xh[j] + bank.eval(&bank.x_re, &bank.x_im, j)
+                });
+                let xv = v * w;
+                for (xj, vj) in x.iter_mut().zip(xv.iter()) {
+                    *xj = *vj;
+                }
+            }
         }
     }
 
@@ -851,9 +1192,41 @@ impl Stepper for ExactStepper {
         ]
     }
 
+    /// Dense form: ‖x_h‖₂. Modal form: ‖z‖₂ while ‖z‖₂ ≤ τ = max(1, ‖x0‖₂ + Σ_i |X_i|), an
+    /// upper bound on ‖x_h‖₂ = ‖V z‖₂ (‖V‖₂ ≤ 1) below the driver's divergence limit for
+    /// every `divergence_factor` ≥ 1; above τ, ‖V z‖₂ exactly (n² flops). So the driver's
+    /// test `divergence_norm() > limit` is exactly `‖x_h‖₂ > limit` whenever limit ≥ τ.
     #[inline]
     fn divergence_norm(&self) -> f64 {
-        dot(&self.xh, &self.xh).sqrt()
+        match &self.lin {
+            Linear::Dense { .. } => dot(&self.xh, &self.xh).sqrt(),
+            Linear::Modal { znorm2, tau2, .. } => {
+                if *znorm2 <= *tau2 {
+                    znorm2.sqrt()
+                } else {
+                    self.xh_norm()
+                }
+            }
+        }
+    }
+
+    /// ‖x_h‖₂ > `limit` (or NaN), decided from z·z (no square root) unless the bound
+    /// ‖z‖₂ ≥ ‖x_h‖₂ exceeds the limit; then ‖V z‖₂ is formed.
+    #[inline]
+    fn diverged(&self, limit: f64) -> bool {
+        match &self.lin {
+            Linear::Dense { .. } => {
+                let nrm = self.divergence_norm();
+                nrm.is_nan() || nrm > limit
+            }
+            Linear::Modal { znorm2, .. } => {
+                if *znorm2 < limit * limit {
+                    return false;
+                }
+                let nrm = self.xh_norm();
+                nrm.is_nan() || nrm > limit
+            }
+        }
     }
 
     fn add_channel(
@@ -864,7 +1237,7 @@ impl Stepper for ExactStepper {
         let (crow, drow) = combine_rows(
             &self.c,
             &self.d,
-            self.n,
+            self.cs,
             self.p,
             weights,
             wave.len(),

@@ -686,12 +686,6 @@ fn banks(waves: &[WaveComponent], ramp_s: f64) -> (Vec<Sinusoid>, Vec<Sinusoid>)
     (ramp, plain)
 }
 
-/// The largest cond₁(V) for which the exact stepper runs in the modal basis (module docs,
-/// "Modal form"): the modal form is a backward-stable change of basis only up to a relative
-/// error of about cond(V)·u ≈ 1e6 × 1.1e-16 ≈ 1e-10 in A, the tolerance of the exact
-/// discretisation itself (timedomain.md §7 item 10); above it the dense form is used.
-pub const MAX_MODAL_COND: f64 = 1e6;
-
 /// The largest relative residual ‖A V − V Λ‖₁ / (‖A‖₁ ‖V‖₁) accepted from the modal
 /// decomposition (a healthy one is a few u ≈ 1e-16).
 const MAX_MODAL_RESIDUAL: f64 = 1e-12;
@@ -832,10 +826,16 @@ fn check_inputs(
 }
 
 impl ExactStepper {
+    /// The largest cond₁(V) for which the exact stepper runs in the modal basis (module docs,
+    /// "Modal form"): the modal form is a backward-stable change of basis only up to a relative
+    /// error of about cond(V)·u ≈ 1e6 × 1.1e-16 ≈ 1e-10 in A, the tolerance of the exact
+    /// discretisation itself (timedomain.md §7 item 10); above it the dense form is used.
+    pub const MAX_MODAL_COND: f64 = 1e6;
+
     /// Build for `plant` at step `h_s` with the given wave components, a start-up ramp of
     /// `ramp_s` seconds (rounded to whole steps; 0 = none) and initial state `x0` (length
     /// n_states, or empty for rest). Runs in the modal basis when A has a usable one
-    /// ([`MAX_MODAL_COND`]), else in the dense form ([`ExactStepper::is_modal`]).
+    /// ([`ExactStepper::MAX_MODAL_COND`]), else in the dense form ([`ExactStepper::is_modal`]).
     pub fn new(
         plant: &Plant,
         h_s: f64,
@@ -844,7 +844,7 @@ impl ExactStepper {
         x0: &[f64],
     ) -> Result<Self, StepError> {
         let modal = real_modal(&plant.a)
-            .filter(|m| m.cond1 <= MAX_MODAL_COND && m.residual <= MAX_MODAL_RESIDUAL);
+            .filter(|m| m.cond1 <= Self::MAX_MODAL_COND && m.residual <= MAX_MODAL_RESIDUAL);
         Self::build(plant, h_s, waves, ramp_s, x0, modal)
     }
 

@@ -175,5 +175,119 @@ fn bench_isa(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_dispatch, bench_isa);
+/// The exact stepper's per-step linear algebra on a 30-state plant (the WPC fluid-memory
+/// plant's size) with 6 tracked output rows (`plant_step_30/…`): the dense update
+/// `x ← Φ x + Γ u` plus 6 dot products of length 30 and the squared norm (what the dense form
+/// costs per step) against the modal update with the rows and the norm fused in
+/// (`modal/<Isa>`).
+fn bench_plant_step(c: &mut Criterion) {
+    let n = 30;
+    let m = 6;
+    let np = kernel::padded(n);
+    let mut rng = Rng::new(11);
+    let phi: Vec<f64> = (0..n * n)
+        .map(|_| rng.uniform_in(-1.0, 1.0) / n as f64)
+        .collect();
+    let gamma: Vec<f64> = (0..2 * n).map(|_| rng.normal()).collect();
+    let (pp, pg) = (kernel::pad_columns(&phi, n), kernel::pad_columns(&gamma, n));
+    let rows: Vec<f64> = (0..m * n).map(|_| rng.normal()).collect();
+    let u = [0.3, -0.2];
+    let mut g = c.benchmark_group("plant_step_30");
+    let (mut x, mut s) = (vec![0.1; n], vec![0.0; n]);
+    let mut cx = vec![0.0; m];
+    g.bench_function("dense", |b| {
+        b.iter(|| {
+            kernel::plant_update(&pp, &pg, &x, u, &mut s);
+            std::mem::swap(&mut x, &mut s);
+            for (o, r) in cx.iter_mut().zip(rows.chunks_exact(n)) {
+                *o = r.iter().zip(&x).map(|(a, b)| a * b).sum();
+            }
+            black_box(&cx);
+            black_box(x.iter().map(|v| v * v).sum::<f64>())
+        })
+    });
+    // |a| < 1 so that repeated updates stay finite.
+    let mut coef = kernel::AlignedVec::zeros(4 * np);
+    for k in 0..4 {
+        for i in 0..n {
+            coef[k * np + i] = if k < 2 {
+                0.5 * rng.uniform_in(-1.0, 1.0)
+            } else {
+                rng.normal()
+            };
+        }
+    }
+    let mut crow = kernel::AlignedVec::zeros(m * np);
+    for j in 0..m {
+        for i in 0..n {
+            crow[j * np + i] = rng.normal();
+        }
+    }
+    for isa in kernel::Isa::ALL {
+        if !kernel::supported(isa) {
+            continue;
+        }
+        let mut z = vec![0.1; np];
+        for v in &mut z[n..] {
+            *v = 0.0;
+        }
+        g.bench_function(format!("modal/{isa:?}"), |b| {
+            b.iter(|| black_box(kernel::modal_step_on(isa, &coef, &mut z, u, &crow, &mut cx)))
+        });
+    }
+    g.finish();
+}
+
+/// Set-up of the issue-3 run (`scenarios/wpc_sea_state5_rcs.json`, 30-state fluid-memory
+/// plant with the surfaces' terms, 200 components, 20 s ramp: 200 plain + 600 ramp
+/// sinusoids): `Simulation::new` as each `issue3` iteration calls it, and the exact stepper
+/// alone in its modal and its dense form (`setup_issue3/…`). The strip-theory database and
+/// the fit are built once, untimed.
+fn bench_setup(c: &mut Criterion) {
+    use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
+    use ridecontrol::scenario::{Scenario, ScenarioFile};
+    use ridecontrol::sim::{ExactStepper, Simulation};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let file: ScenarioFile = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("wpc_sea_state5_rcs.json")).expect("scenario"),
+    )
+    .expect("scenario json");
+    let hull: ridecontrol::hull::HullFile = serde_json::from_str(
+        &std::fs::read_to_string(dir.join(file.hull_file().expect("hull file"))).expect("hull"),
+    )
+    .expect("hull json");
+    let scenario = Scenario::new(&file, Some(&hull)).expect("scenario valid");
+    let db = ridecontrol::hydro::database(&scenario).expect("database");
+    let mut run = RunSettings::new(&file, &scenario).expect("run settings");
+    run.plant = PlantChoice::FluidMemory;
+    let prepared = prepare_run(&db, &run, None, false).expect("prepared run");
+    let (plant, waves, cfg) = (&prepared.plant, &prepared.waves, &prepared.sim);
+    let mut g = c.benchmark_group("setup_issue3");
+    g.bench_function("simulation_new", |b| {
+        b.iter(|| {
+            black_box(Simulation::new(plant.clone(), waves, cfg.clone()).expect("sim"));
+        })
+    });
+    g.bench_function("exact_stepper_modal", |b| {
+        b.iter(|| {
+            black_box(ExactStepper::new(plant, cfg.dt_s, waves, cfg.ramp_s, &[]).expect("stepper"))
+        })
+    });
+    g.bench_function("exact_stepper_dense", |b| {
+        b.iter(|| {
+            black_box(
+                ExactStepper::new_dense(plant, cfg.dt_s, waves, cfg.ramp_s, &[]).expect("stepper"),
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_dispatch,
+    bench_isa,
+    bench_plant_step,
+    bench_setup
+);
 criterion_main!(benches);

@@ -446,6 +446,7 @@ impl Bank {
             bank.p_re[i] = p0.re;
             bank.p_im[i] = p0.im;
         }
+        solver.batch_outputs(plant, &mut bank);
         Ok(bank)
     }
 
@@ -559,8 +560,9 @@ enum ResponseSolver {
         lambda: Vec<Complex64>,
         /// V⁻¹B, n rows of 2.
         bz: Vec<[f64; 2]>,
-        /// C V, p rows of n (row-major).
-        cv: Vec<f64>,
+        /// (C V)ᵀ (n × p) and Dᵀ (2 × p), for [`ResponseSolver::batch_outputs`].
+        cvt: DMatrix<f64>,
+        dt: DMatrix<f64>,
     },
 }
 
@@ -573,18 +575,38 @@ impl ResponseSolver {
             },
             Some(m) => {
                 let bz = &m.v_inv * &plant.b;
-                let cv = &plant.c * &m.v;
-                let mut cvr = Vec::with_capacity(cv.len());
-                for i in 0..cv.nrows() {
-                    cvr.extend(cv.row(i).iter());
-                }
                 Self::Modal {
                     pairs: m.pairs,
                     lambda: m.lambda.clone(),
                     bz: (0..bz.nrows()).map(|i| [bz[(i, 0)], bz[(i, 1)]]).collect(),
-                    cv: cvr,
+                    cvt: (&plant.c * &m.v).transpose(),
+                    dt: plant.d.transpose(),
                 }
             }
+        }
+    }
+
+    /// The output channels Y = C_b X + D q of every component of `bank` at once (C_b the
+    /// output rows in the solver's basis), as two real matrix products per part; the modal
+    /// form's `solve` leaves Y to this. Dense form: nothing (`solve` wrote Y).
+    fn batch_outputs(&self, plant: &Plant, bank: &mut Bank) {
+        let Self::Modal { cvt, dt, .. } = self else {
+            return;
+        };
+        let (n, p, ncp) = (plant.n_states(), plant.n_outputs(), bank.ncp);
+        if ncp == 0 || p == 0 {
+            return;
+        }
+        // Row-major `rows × ncp` channel arrays are column-major `ncp × rows` matrices.
+        for (x, f, y) in [
+            (&bank.x_re, &bank.f_re, &mut bank.y_re),
+            (&bank.x_im, &bank.f_im, &mut bank.y_im),
+        ] {
+            let xv = nalgebra::DMatrixView::from_slice(&x[..n * ncp], ncp, n);
+            let fv = nalgebra::DMatrixView::from_slice(&f[..2 * ncp], ncp, 2);
+            let mut yv = nalgebra::DMatrixViewMut::from_slice(&mut y[..p * ncp], ncp, p);
+            yv.gemm(1.0, &xv, cvt, 0.0);
+            yv.gemm(1.0, &fv, dt, 1.0);
         }
     }
 
@@ -621,10 +643,7 @@ impl ResponseSolver {
                 }
             }
             Self::Modal {
-                pairs,
-                lambda,
-                bz,
-                cv,
+                pairs, lambda, bz, ..
             } => {
                 let r = |i: usize| q[0] * bz[i][0] + q[1] * bz[i][1];
                 let iw = Complex64::new(0.0, w);
@@ -637,28 +656,23 @@ impl ResponseSolver {
                         if det.norm_sqr() == 0.0 {
                             return Err(resonant);
                         }
+                        let inv = det.inv();
                         let (r0, r1) = (r(i0), r(i1));
-                        x[i0] = (alpha * r0 + r1 * l.im) / det;
-                        x[i1] = (alpha * r1 - r0 * l.im) / det;
+                        x[i0] = (alpha * r0 + r1 * l.im) * inv;
+                        x[i1] = (alpha * r1 - r0 * l.im) * inv;
                     } else {
                         let i = k + pairs;
                         let den = iw - l;
                         if den.norm_sqr() == 0.0 {
                             return Err(resonant);
                         }
-                        x[i] = r(i) / den;
+                        x[i] = r(i) * den.inv();
                     }
                 }
                 if x.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
                     return Err(resonant);
                 }
-                for (j, yj) in y.iter_mut().enumerate() {
-                    let mut acc = plant.d[(j, 0)] * q[0] + plant.d[(j, 1)] * q[1];
-                    for (k, xk) in x.iter().enumerate() {
-                        acc += xk * cv[j * n + k];
-                    }
-                    *yj = acc;
-                }
+                // Y: `batch_outputs`.
             }
         }
         Ok(())
@@ -1024,28 +1038,30 @@ impl ExactStepper {
     }
 }
 
-/// Σ_i |V X_z,i| over the bank's components (modal state channels mapped back to x).
+/// Σ_i |V X_z,i| over the bank's components (modal state channels mapped back to x; one
+/// real matrix product per part).
 fn modal_amplitude_sum(bank: &Bank, v: &DMatrix<f64>, n: usize) -> f64 {
     let ncp = bank.ncp;
-    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
-    let mut total = 0.0;
-    for i in 0..bank.len() {
-        re.iter_mut().for_each(|x| *x = 0.0);
-        im.iter_mut().for_each(|x| *x = 0.0);
-        for k in 0..n {
-            let (a, b) = (bank.x_re[k * ncp + i], bank.x_im[k * ncp + i]);
-            for (row, (r, m)) in re.iter_mut().zip(im.iter_mut()).enumerate() {
-                let vk = v[(row, k)];
-                *r += vk * a;
-                *m += vk * b;
+    if ncp == 0 {
+        return 0.0;
+    }
+    let vt = v.transpose();
+    let mut sq = vec![0.0; ncp];
+    for x in [&bank.x_re, &bank.x_im] {
+        // Row-major n × ncp = column-major ncp × n; (V X)ᵀ = Xᵀ Vᵀ.
+        let xv = nalgebra::DMatrixView::from_slice(&x[..n * ncp], ncp, n);
+        let prod = xv * &vt;
+        for col in prod.column_iter() {
+            for (s, e) in sq.iter_mut().zip(col.iter()) {
+                *s += e * e;
             }
         }
-        let nx = re.iter().chain(&im).map(|x| x * x).sum::<f64>().sqrt();
-        if nx.is_finite() {
-            total += nx;
-        }
     }
-    total
+    sq[..bank.len()]
+        .iter()
+        .map(|s| s.sqrt())
+        .filter(|v| v.is_finite())
+        .sum()
 }
 
 impl Stepper for ExactStepper {

@@ -159,6 +159,18 @@ pub struct RealModal {
 }
 
 impl RealModal {
+    /// All n eigenvalues (both members of every pair).
+    pub fn eigenvalues(&self) -> Vec<Complex64> {
+        let mut out = Vec::with_capacity(self.v.nrows());
+        for (k, l) in self.lambda.iter().enumerate() {
+            out.push(*l);
+            if k < self.pairs {
+                out.push(l.conj());
+            }
+        }
+        out
+    }
+
     /// The block-diagonal Λ (n × n) of `A = V Λ V⁻¹`.
     pub fn lambda_matrix(&self) -> DMatrix<f64> {
         let n = self.v.nrows();

@@ -245,6 +245,18 @@ pub fn check_step(
     waves: &[WaveComponent],
     rk4: bool,
 ) -> Result<(), StepError> {
+    check_step_with(plant, h, waves, rk4, None)
+}
+
+/// [`check_step`] with the eigenvalues of A given (both members of every pair), or computed
+/// here when `None`.
+fn check_step_with(
+    plant: &Plant,
+    h: f64,
+    waves: &[WaveComponent],
+    rk4: bool,
+    eig: Option<Vec<Complex64>>,
+) -> Result<(), StepError> {
     if !(h.is_finite() && h > 0.0) {
         return Err(StepError::Invalid(format!("dt = {h} s, expected > 0")));
     }
@@ -266,7 +278,7 @@ pub fn check_step(
             });
         }
     }
-    let eig = plant.a.complex_eigenvalues();
+    let eig = eig.unwrap_or_else(|| plant.a.complex_eigenvalues().iter().copied().collect());
     if rk4 {
         for l in eig.iter() {
             let z = *l * h;
@@ -824,8 +836,9 @@ fn check_inputs(
     ramp_s: f64,
     x0: &[f64],
     rk4: bool,
+    eig: Option<Vec<Complex64>>,
 ) -> Result<usize, StepError> {
-    check_step(plant, h_s, waves, rk4)?;
+    check_step_with(plant, h_s, waves, rk4, eig)?;
     let n = plant.n_states();
     if !x0.is_empty() && x0.len() != n {
         return Err(StepError::Invalid(format!(
@@ -857,9 +870,12 @@ impl ExactStepper {
         ramp_s: f64,
         x0: &[f64],
     ) -> Result<Self, StepError> {
-        let modal = real_modal(&plant.a)
-            .filter(|m| m.cond1 <= Self::MAX_MODAL_COND && m.residual <= MAX_MODAL_RESIDUAL);
-        Self::build(plant, h_s, waves, ramp_s, x0, modal)
+        let modal = real_modal(&plant.a);
+        // The step checks need the eigenvalues: take them from the decomposition.
+        let eig = modal.as_ref().map(|m| m.eigenvalues());
+        let modal =
+            modal.filter(|m| m.cond1 <= Self::MAX_MODAL_COND && m.residual <= MAX_MODAL_RESIDUAL);
+        Self::build(plant, h_s, waves, ramp_s, x0, modal, eig)
     }
 
     /// As [`ExactStepper::new`], always in the dense form (Φ = e^{Ah} by Padé, one LU solve
@@ -871,7 +887,7 @@ impl ExactStepper {
         ramp_s: f64,
         x0: &[f64],
     ) -> Result<Self, StepError> {
-        Self::build(plant, h_s, waves, ramp_s, x0, None)
+        Self::build(plant, h_s, waves, ramp_s, x0, None, None)
     }
 
     fn build(
@@ -881,8 +897,9 @@ impl ExactStepper {
         ramp_s: f64,
         x0: &[f64],
         modal: Option<RealModal>,
+        modal_eig: Option<Vec<Complex64>>,
     ) -> Result<Self, StepError> {
-        let n = check_inputs(plant, h_s, waves, ramp_s, x0, false)?;
+        let n = check_inputs(plant, h_s, waves, ramp_s, x0, false, modal_eig)?;
         let ramp_steps = (ramp_s / h_s).round() as u64;
         let ramp_s = ramp_steps as f64 * h_s;
         let solver = ResponseSolver::new(plant, modal.as_ref());
@@ -1313,7 +1330,7 @@ impl Rk4Stepper {
         ramp_s: f64,
         x0: &[f64],
     ) -> Result<Self, StepError> {
-        let n = check_inputs(plant, h_s, waves, ramp_s, x0, true)?;
+        let n = check_inputs(plant, h_s, waves, ramp_s, x0, true, None)?;
         let row_major = |m: &DMatrix<f64>| {
             let mut v = Vec::with_capacity(m.len());
             for i in 0..m.nrows() {

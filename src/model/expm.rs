@@ -10,6 +10,10 @@
 //! `zoh` builds the zero-order-hold discretisation (Φ, Γ) of ẋ = A x + B u by Van Loan's block
 //! exponential: `expm([[A, B], [0, 0]] h) = [[Φ, Γ], [0, I]]`.
 //!
+//! `real_modal` computes the real block-diagonal eigendecomposition A = V Λ V⁻¹ (from the
+//! real Schur form and back substitution for the eigenvectors) that the exact stepper uses to
+//! run in modal coordinates when V is well conditioned.
+//!
 //! ## References
 //!
 //! 1. N. J. Higham, "The scaling and squaring method for the matrix exponential revisited",

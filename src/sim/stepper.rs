@@ -32,6 +32,36 @@
 //! the plain bank, moving the difference of the two particular solutions into x_h so that x is
 //! continuous: exact again.
 //!
+//! ## Modal form
+//!
+//! When A has a well-conditioned real block-diagonal eigendecomposition A = V Λ V⁻¹
+//! ([`real_modal`]: 1 × 1 blocks λ, 2 × 2 blocks [[σ, ω], [−ω, σ]] per complex pair), the
+//! stepper runs the homogeneous part in modal coordinates, x_h = V z: Φ_z = e^{Λh} is block
+//! diagonal (a rotation-scaling e^{σh}[[cos ωh, sin ωh], [−sin ωh, cos ωh]] per pair),
+//! Γ_z = h φ₁(Λh) V⁻¹B (φ₁(x) = (eˣ − 1)/x, the ZOH integral of each block), so a step costs
+//! ~4n flops instead of n² (`kernel::modal_step`, with the tracked rows C_j V z and z·z fused
+//! into the same pass). The particular solution is kept in modal coordinates too:
+//! X_z,i = (iω_iI − Λ)⁻¹ V⁻¹B q_i is O(n) per sinusoid (instead of an O(n³) LU), the output
+//! channels are Y_i = (C V) X_z,i + D q_i, the ramp switch moves X_z differences into z, and
+//! `state` returns V (z + x_p,z). The form is used when cond₁(V) ≤
+//! [`ExactStepper::MAX_MODAL_COND`] (10⁶) and the decomposition's relative residual
+//! ‖AV − VΛ‖₁/(‖A‖₁‖V‖₁) ≤ 10⁻¹²: the change of basis is then backward stable to a relative
+//! perturbation of A of about cond(V)·u ≲ 10⁻¹⁰, the exact discretisation's own tolerance
+//! (timedomain.md §7 item 10). A defective or nearly defective A (a Jordan block, e.g. the
+//! free rigid-body modes of a plant without restoring and damping) has nearly parallel
+//! eigenvectors, i.e. a huge cond(V), and uses the dense form (Φ = e^{Ah} by Padé, one LU
+//! solve per sinusoid), as does anything the decomposition does not converge on. On the
+//! project's plants cond₁(V) is 20-40 (constant coefficient, 4 states), 5·10² (synthetic
+//! hull, 14), 8·10² (WPC fluid memory, 30) and 2-2.5·10³ (97-state WPC plants); modal and
+//! dense runs of 1200 s agree to 7·10⁻¹⁴ of each output's peak (tests/sim_modal.rs).
+//!
+//! Divergence: V is scaled so that √(‖V‖₁‖V‖∞) = 1, hence ‖V‖₂ ≤ 1 and ‖x_h‖₂ ≤ ‖z‖₂
+//! ≤ cond₂(V)‖x_h‖₂. [`Stepper::divergence_norm`] returns ‖z‖₂ while it is below
+//! τ = max(1, ‖x0‖₂ + Σ_i|X_i|) (the scale the driver's limit is a multiple of) and the exact
+//! ‖V z‖₂ above, so `divergence_norm() > limit` still means ‖x_h‖₂ > limit for any limit ≥ τ;
+//! [`Stepper::diverged`] decides ‖x_h‖₂ > limit exactly for every limit, comparing z·z with
+//! limit² (no square root) and forming ‖V z‖₂ only when the bound exceeds the limit.
+//!
 //! ## RK4 stepper
 //!
 //! Classical RK4 (Kutta 1901) on the same ODE, with u held and f evaluated at t, t + h/2,

@@ -187,9 +187,9 @@ pub trait Stepper {
     fn state(&self, x: &mut [f64]);
     /// The wave force and moment at t_k (ramp included) [N, N·m].
     fn wave_force(&self) -> [f64; 2];
-    /// A cheap norm whose growth signals divergence (RK4: ‖x‖₂; exact, dense form: ‖x_h‖₂
-    /// of the homogeneous part; exact, modal form: ‖z‖₂ ≥ ‖x_h‖₂, see
-    /// [`ExactStepper`]'s module docs).
+    /// A cheap norm whose growth signals divergence (RK4: ‖x‖₂; exact stepper, dense form:
+    /// ‖x_h‖₂ of the homogeneous part; modal form: the bound ‖z‖₂ ≥ ‖x_h‖₂ up to a scale
+    /// τ and ‖x_h‖₂ above it, see the stepper module's "Modal form").
     fn divergence_norm(&self) -> f64;
     /// Whether the run has diverged past `limit`: the quantity `divergence_norm` bounds
     /// (‖x‖₂ for RK4, ‖x_h‖₂ for the exact stepper) is NaN or above `limit`. The exact
@@ -587,7 +587,7 @@ impl Bank {
 /// The steady-state response `X = (iωI − A)⁻¹ B q`, `Y = C X + D q` of one sinusoid.
 ///
 /// - `Dense`: one complex LU solve per sinusoid, X in the plant's coordinates (O(n³) each).
-/// - `Modal`: in the modal basis of [`Modal`], `X_z = (iωI − Λ)⁻¹ V⁻¹B q` block by block
+/// - `Modal`: in the modal basis ([`RealModal`]), `X_z = (iωI − Λ)⁻¹ V⁻¹B q` block by block
 ///   (O(n)), `Y = (C V) X_z + D q` (O(p n)): for a pair block `[[σ, ω], [−ω, σ]]` with
 ///   α = iν − σ, `(iνI − Λ_k)⁻¹ = [[α, ω], [−ω, α]] / ((α + iω)(α − iω))` (the factored
 ///   determinant α² + ω² has no cancellation at resonance ν ≈ ω).

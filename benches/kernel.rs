@@ -1,6 +1,8 @@
 //! Criterion micro-benchmarks of the wave-bank kernels (`src/sim/kernel.rs`, compiled into
 //! this bench from its source file, since the module is private to the crate): one call of
-//! `advance_eval` on 200 components with M = 1, 2, 4, 6, 8 tracked channels, `rotate` alone,
+//! `advance_eval` on 200 components with M = 1, 2, 4, 6, 8 tracked channels, one time block
+//! of `advance_block` (`block_steps(M)` steps: divide by them for the time per step),
+//! `rotate` alone,
 //! `re_dot`, and the plant update `x ← Φ x + Γ u` of a 14-state plant, at the level chosen
 //! at run time (`dispatch/…`). Run: `cargo bench --bench kernel`.
 
@@ -67,6 +69,26 @@ fn bench_dispatch(c: &mut Criterion) {
         g.bench_function(format!("advance_eval_200_m{m}"), |b| {
             b.iter(|| {
                 kernel::advance_eval(&mut d.pr, &mut d.pi, &d.rr, &d.ri, &kre, &kim, &mut out);
+                black_box(&out);
+            })
+        });
+    }
+    // One time block of `block_steps(m)` steps (the bank's): time per step = time / steps.
+    for m in [0usize, 1, 2, 3, 4, 6, 8] {
+        let steps = kernel::block_steps(m);
+        let d = data(COMPONENTS, m, 7);
+        let (kre, kim) = packed(&d);
+        let ncp = d.pr.len();
+        let mut sr = kernel::AlignedVec::zeros(steps * ncp);
+        let mut si = kernel::AlignedVec::zeros(steps * ncp);
+        sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
+        si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
+        let mut out = vec![0.0; steps * m];
+        g.bench_function(format!("advance_block_200_m{m}_{steps}_steps"), |b| {
+            b.iter(|| {
+                kernel::advance_block(
+                    steps, ncp, &mut sr, &mut si, &d.rr, &d.ri, &kre, &kim, &mut out,
+                );
                 black_box(&out);
             })
         });

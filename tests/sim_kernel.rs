@@ -2,7 +2,8 @@
 //! (`src/sim/kernel.rs`, compiled into this test from its source file since the module is
 //! private to the crate): baseline, AVX2 and AVX-512 give the same bits on random inputs, for
 //! every channel count M = 0..=9 and component counts that are and are not multiples of 8;
-//! the fused kernel equals rotate-then-dot; the plant update equals the column-AXPY loop it
+//! the fused kernel equals rotate-then-dot, and the time-blocked kernel equals that step by
+//! step; the plant update equals the column-AXPY loop it
 //! replaced; known answers against plain sums.
 
 #[allow(dead_code)]
@@ -117,6 +118,75 @@ fn advance_eval_is_bitwise_equal_on_every_isa_and_equals_rotate_then_dot() {
             assert_eq!(bits(&dr), bits(&br));
         }
     }
+}
+
+/// The time-blocked kernel equals the step-by-step reference (rotate, then `re_dot` per
+/// channel) for every slot count (the bank's `block_steps(m)` and the sub-block remainders
+/// around it), every channel count 0..=8 and component counts 8..600, on every ISA; two
+/// blocks in a row, the second starting from the last slot of the first.
+#[test]
+fn advance_block_equals_step_by_step_rotation_and_re_dot_on_every_isa() {
+    let isas = isas();
+    let mut rng = Rng::new(35);
+    for &n in &COUNTS {
+        let ncp = kernel::padded(n);
+        for m in 0..=8usize {
+            let [pr, pi, rr, ri] = phasors(&mut rng, n);
+            let chans: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
+                .map(|_| (padded_values(&mut rng, n), padded_values(&mut rng, n)))
+                .collect();
+            let re: Vec<&[f64]> = chans.iter().map(|c| c.0.as_slice()).collect();
+            let im: Vec<&[f64]> = chans.iter().map(|c| c.1.as_slice()).collect();
+            let (kre, kim) = (kernel::pack(&re), kernel::pack(&im));
+            let mut slot_counts = vec![1usize, 2, 3, 5, 9];
+            slot_counts.push(kernel::block_steps(m));
+            for &steps in &slot_counts {
+                // Reference: 2 × steps single steps from (pr, pi).
+                let (mut br, mut bi) = (pr.clone(), pi.clone());
+                let mut want_p = Vec::new();
+                let mut want_v = Vec::new();
+                for _ in 0..2 * steps {
+                    kernel::rotate_on(Isa::Baseline, &mut br, &mut bi, &rr, &ri);
+                    want_p.push((bits(&br), bits(&bi)));
+                    want_v.push(
+                        chans
+                            .iter()
+                            .map(|c| kernel::re_dot_on(Isa::Baseline, &c.0, &c.1, &br, &bi))
+                            .collect::<Vec<f64>>(),
+                    );
+                }
+                for &isa in &isas {
+                    let mut sr = vec![f64::NAN; steps * ncp];
+                    let mut si = vec![f64::NAN; steps * ncp];
+                    sr[(steps - 1) * ncp..].copy_from_slice(&pr);
+                    si[(steps - 1) * ncp..].copy_from_slice(&pi);
+                    for blk in 0..2 {
+                        let mut out = vec![f64::NAN; steps * m];
+                        kernel::advance_block_on(
+                            isa, steps, ncp, &mut sr, &mut si, &rr, &ri, &kre, &kim, &mut out,
+                        );
+                        for j in 0..steps {
+                            let w = blk * steps + j;
+                            let what = format!("{isa:?} n {n} m {m} steps {steps} step {w}");
+                            let slot = j * ncp..(j + 1) * ncp;
+                            assert_eq!(bits(&sr[slot.clone()]), want_p[w].0, "{what}: re");
+                            assert_eq!(bits(&si[slot]), want_p[w].1, "{what}: im");
+                            assert_eq!(bits(&out[j * m..(j + 1) * m]), bits(&want_v[w]), "{what}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // The dispatching entry point is one of the above.
+    let [pr, pi, rr, ri] = phasors(&mut rng, 203);
+    let ch = padded_values(&mut rng, 203);
+    let (mut ar, mut ai) = (pr.clone(), pi.clone());
+    let (mut br, mut bi) = (pr.clone(), pi.clone());
+    let (mut x, mut y) = ([0.0; 1], [0.0; 1]);
+    kernel::advance_block(1, 208, &mut ar, &mut ai, &rr, &ri, &ch, &ch, &mut x);
+    kernel::advance_block_on(Isa::Baseline, 1, 208, &mut br, &mut bi, &rr, &ri, &ch, &ch, &mut y);
+    assert_eq!((bits(&ar), x[0].to_bits()), (bits(&br), y[0].to_bits()));
 }
 
 #[test]
@@ -291,5 +361,95 @@ fn aligned_vec_extends_in_place_and_stays_aligned() {
         let want: Vec<f64> = a.iter().chain(&b).copied().collect();
         assert_eq!(&v[..], &want[..]);
         assert_eq!(v.as_ptr() as usize % 64, 0);
+    }
+}
+
+/// A 4-state plant (two coupled damped oscillators) with 9 outputs, random C and D.
+fn four_state_plant(rng: &mut Rng) -> ridecontrol::model::Plant {
+    use nalgebra::DMatrix;
+    let a = DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            0.0, 1.0, 0.0, 0.0, //
+            -1.7, -0.3, 0.4, 0.1, //
+            0.0, 0.0, 0.0, 1.0, //
+            0.3, 0.05, -2.9, -0.4,
+        ],
+    );
+    let b = DMatrix::from_row_slice(4, 2, &[0.0, 0.0, 1.0, 0.2, 0.0, 0.0, -0.1, 0.8]);
+    let p = 9;
+    ridecontrol::model::Plant {
+        kind: ridecontrol::model::PlantKind::FluidMemory,
+        a,
+        b,
+        c: DMatrix::from_fn(p, 4, |_, _| rng.normal()),
+        d: DMatrix::from_fn(p, 2, |_, _| 0.1 * rng.normal()),
+        state_names: (0..4).map(|i| format!("x{i}")).collect(),
+        input_names: vec!["f3".into(), "f5".into()],
+        output_names: (0..p).map(|i| format!("y{i}")).collect(),
+        points: vec![],
+        speed_mps: 0.0,
+        mass_matrix: [[1.0, 0.0], [0.0, 1.0]],
+        restoring: [[1.7, 0.0], [0.0, 2.9]],
+    }
+}
+
+/// The stepper's time blocks (`kernel::block_steps(m)` steps of phasors and tracked values
+/// per kernel call) against a stepper that tracks nothing (one slot, a rotation per step):
+/// every output, the state and the wave force bitwise equal at every step, while the tracked
+/// set changes mid-block (6, 2, 8 with a derived channel, none, 9 requested → 8 kept: block
+/// lengths 3, 4, 3, 4, 3), through a ramp switch that falls inside a block (37 steps), with
+/// a derived channel added mid-run, and 37 components (not a multiple of 8).
+#[test]
+fn time_blocked_stepper_equals_the_per_step_one_bitwise() {
+    use num_complex::Complex64;
+    use ridecontrol::sim::{ExactStepper, Stepper, WaveComponent};
+    let mut rng = Rng::new(36);
+    let plant = four_state_plant(&mut rng);
+    let waves: Vec<WaveComponent> = (0..37)
+        .map(|i| WaveComponent {
+            omega_e_rad_s: 0.4 + 0.09 * i as f64 + 0.01 * rng.uniform(),
+            f3_n: Complex64::new(rng.normal(), rng.normal()),
+            f5_nm: Complex64::new(rng.normal(), rng.normal()),
+            phase_rad: rng.uniform_in(0.0, 6.28),
+        })
+        .collect();
+    let wave: Vec<Complex64> = (0..37)
+        .map(|_| Complex64::new(rng.normal(), rng.normal()))
+        .collect();
+    let h = 0.01;
+    let mut a = ExactStepper::new(&plant, h, &waves, 0.37, &[0.1, 0.0, -0.2, 0.05]).unwrap();
+    let mut b = a.clone();
+    let mut n_out = 9;
+    let (mut xa, mut xb) = (vec![0.0; 4], vec![0.0; 4]);
+    for k in 0..200u64 {
+        match k {
+            0 => b.track_outputs(&[0, 1, 2, 3, 4, 5]),
+            23 => b.track_outputs(&[5, 2]),
+            61 => {
+                assert_eq!(a.add_channel(&[(1, 0.5), (7, -2.0)], &wave).unwrap(), 9);
+                assert_eq!(b.add_channel(&[(1, 0.5), (7, -2.0)], &wave).unwrap(), 9);
+                n_out = 10;
+                b.track_outputs(&[9, 8, 7, 6, 4, 3, 1, 0]);
+            }
+            102 => b.track_outputs(&[]),
+            131 => b.track_outputs(&[9, 8, 7, 6, 5, 4, 3, 2, 1]),
+            _ => {}
+        }
+        let u = [0.3 * (k as f64 * 0.07).sin(), -0.1];
+        for j in 0..n_out {
+            assert_eq!(
+                a.output(j, &u).to_bits(),
+                b.output(j, &u).to_bits(),
+                "step {k} output {j}"
+            );
+        }
+        a.state(&mut xa);
+        b.state(&mut xb);
+        assert_eq!(bits(&xa), bits(&xb), "step {k} state");
+        assert_eq!(bits(&a.wave_force()), bits(&b.wave_force()), "step {k}");
+        a.step(&u);
+        b.step(&u);
     }
 }

@@ -249,27 +249,55 @@ fn rotate_base(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_scalar(pr, pi, rr, ri);
 }
 
-/// Two passes: the rotation with stores, then the loads-only accumulation of all channels.
-fn advance_eval_base(
-    pr: &mut [f64],
-    pi: &mut [f64],
+/// Rotate slot `src` of the phasors into slot `dst` (slot `s` at `s ncp`; `src == dst` in
+/// place), as [`rotate_scalar`] does.
+fn rotate_slot_base(
+    ph_re: &mut [f64],
+    ph_im: &mut [f64],
     rr: &[f64],
     ri: &[f64],
-    packed_re: &[f64],
-    packed_im: &[f64],
+    ncp: usize,
+    src: usize,
+    dst: usize,
+) {
+    for i in 0..ncp {
+        let (x, y) = (ph_re[src * ncp + i], ph_im[src * ncp + i]);
+        ph_re[dst * ncp + i] = x.mul_add(rr[i], -(y * ri[i]));
+        ph_im[dst * ncp + i] = x.mul_add(ri[i], y * rr[i]);
+    }
+}
+
+/// One step at a time: the rotation into the next slot with stores, then the loads-only
+/// accumulation of all channels at it.
+#[allow(clippy::too_many_arguments)]
+fn advance_block_base(
+    steps: usize,
+    ncp: usize,
+    m: usize,
+    ph_re: &mut [f64],
+    ph_im: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    kr: &[f64],
+    ki: &[f64],
     out: &mut [f64],
 ) {
-    rotate_scalar(pr, pi, rr, ri);
-    match out.len() {
-        0 => {}
-        1 => accumulate_base::<1>(pr, pi, packed_re, packed_im, out),
-        2 => accumulate_base::<2>(pr, pi, packed_re, packed_im, out),
-        3 => accumulate_base::<3>(pr, pi, packed_re, packed_im, out),
-        4 => accumulate_base::<4>(pr, pi, packed_re, packed_im, out),
-        5 => accumulate_base::<5>(pr, pi, packed_re, packed_im, out),
-        6 => accumulate_base::<6>(pr, pi, packed_re, packed_im, out),
-        7 => accumulate_base::<7>(pr, pi, packed_re, packed_im, out),
-        _ => accumulate_base::<8>(pr, pi, packed_re, packed_im, &mut out[..8]),
+    for j in 0..steps {
+        let src = if j == 0 { steps - 1 } else { j - 1 };
+        rotate_slot_base(ph_re, ph_im, rr, ri, ncp, src, j);
+        let (pr, pi) = (&ph_re[j * ncp..(j + 1) * ncp], &ph_im[j * ncp..(j + 1) * ncp]);
+        let o = &mut out[j * m..(j + 1) * m];
+        match m {
+            0 => {}
+            1 => accumulate_base::<1>(pr, pi, kr, ki, o),
+            2 => accumulate_base::<2>(pr, pi, kr, ki, o),
+            3 => accumulate_base::<3>(pr, pi, kr, ki, o),
+            4 => accumulate_base::<4>(pr, pi, kr, ki, o),
+            5 => accumulate_base::<5>(pr, pi, kr, ki, o),
+            6 => accumulate_base::<6>(pr, pi, kr, ki, o),
+            7 => accumulate_base::<7>(pr, pi, kr, ki, o),
+            _ => accumulate_base::<8>(pr, pi, kr, ki, o),
+        }
     }
 }
 
@@ -368,70 +396,132 @@ mod avx512 {
         reduce(acc)
     }
 
-    /// The fused kernel for `M` channels: rotate a block, store it, accumulate every channel
-    /// from the registers.
+    /// `S` steps of the time-blocked kernel for `M` channels: per block of 8 components,
+    /// rotate the phasors of slot `src` `S` times in registers, storing step `j` into slot
+    /// `dst + j`, and accumulate every channel of every step from the registers (`S × M`
+    /// accumulators), so the coefficients are read once per `S` steps. The values of step
+    /// `j` go to `out[(dst + j) M ..]`.
+    ///
+    /// The caller guarantees: `ncp` a multiple of 8, the slots `src` and `dst .. dst + S`
+    /// within `ph_re`, `ph_im` (slot `s` at `s ncp`), `rr`, `ri` ≥ `ncp`, `kr`, `ki` ≥
+    /// `M ncp` and `out` ≥ `(dst + S) M` values.
     #[inline]
     #[target_feature(enable = "avx512f")]
-    fn fused<const M: usize>(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn block<const S: usize, const M: usize>(
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        src: usize,
+        dst: usize,
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        let blocks = (pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES)
-            .min(kr.len().min(ki.len()) / (M * LANES));
-        let mut acc = [_mm512_setzero_pd(); M];
-        for b in 0..blocks {
+        let mut acc = [[_mm512_setzero_pd(); M]; S];
+        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
+        for b in 0..ncp / LANES {
             let o = b * LANES;
             let k = b * M * LANES;
-            // SAFETY: o + 8 ≤ the phasor lengths, k + 8M ≤ the packed lengths.
+            // SAFETY: the caller's bounds.
             unsafe {
-                let (nr, ni) = rot(
-                    _mm512_loadu_pd(pr.as_ptr().add(o)),
-                    _mm512_loadu_pd(pi.as_ptr().add(o)),
-                    _mm512_loadu_pd(rr.as_ptr().add(o)),
-                    _mm512_loadu_pd(ri.as_ptr().add(o)),
-                );
-                _mm512_storeu_pd(pr.as_mut_ptr().add(o), nr);
-                _mm512_storeu_pd(pi.as_mut_ptr().add(o), ni);
-                for (ch, a) in acc.iter_mut().enumerate() {
-                    let c = k + ch * LANES;
-                    *a = _mm512_fmadd_pd(_mm512_loadu_pd(kr.as_ptr().add(c)), nr, *a);
-                    *a = _mm512_fnmadd_pd(_mm512_loadu_pd(ki.as_ptr().add(c)), ni, *a);
+                let c = _mm512_loadu_pd(rr.as_ptr().add(o));
+                let d = _mm512_loadu_pd(ri.as_ptr().add(o));
+                let mut x = _mm512_loadu_pd(pr.add(src * ncp + o));
+                let mut y = _mm512_loadu_pd(pi.add(src * ncp + o));
+                let mut xs = [x; S];
+                let mut ys = [y; S];
+                for j in 0..S {
+                    (x, y) = rot(x, y, c, d);
+                    _mm512_storeu_pd(pr.add((dst + j) * ncp + o), x);
+                    _mm512_storeu_pd(pi.add((dst + j) * ncp + o), y);
+                    (xs[j], ys[j]) = (x, y);
+                }
+                // Channel by channel, so each coefficient is loaded once into a register.
+                for ch in 0..M {
+                    let e = k + ch * LANES;
+                    let a = _mm512_loadu_pd(kr.as_ptr().add(e));
+                    let b = _mm512_loadu_pd(ki.as_ptr().add(e));
+                    for j in 0..S {
+                        acc[j][ch] = _mm512_fmadd_pd(a, xs[j], acc[j][ch]);
+                        acc[j][ch] = _mm512_fnmadd_pd(b, ys[j], acc[j][ch]);
+                    }
                 }
             }
         }
-        let done = blocks * LANES;
-        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
-        for (o, a) in out.iter_mut().zip(acc) {
-            *o = reduce(a);
+        for (j, aj) in acc.iter().enumerate() {
+            for (ch, a) in aj.iter().enumerate() {
+                out[(dst + j) * M + ch] = reduce(*a);
+            }
         }
     }
 
+    /// `steps` steps (slot `steps − 1` → slots 0, 1, …) for `M` channels, in sub-blocks of
+    /// `S` steps, then single steps.
+    #[inline]
     #[target_feature(enable = "avx512f")]
-    pub(super) fn advance_eval(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn blocks<const S: usize, const M: usize>(
+        steps: usize,
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        match out.len() {
-            // `avx512f` implies `avx2` and `fma`, so this call needs no `unsafe`.
-            0 => avx2::rotate(pr, pi, rr, ri),
-            1 => fused::<1>(pr, pi, rr, ri, kr, ki, out),
-            2 => fused::<2>(pr, pi, rr, ri, kr, ki, out),
-            3 => fused::<3>(pr, pi, rr, ri, kr, ki, out),
-            4 => fused::<4>(pr, pi, rr, ri, kr, ki, out),
-            5 => fused::<5>(pr, pi, rr, ri, kr, ki, out),
-            6 => fused::<6>(pr, pi, rr, ri, kr, ki, out),
-            7 => fused::<7>(pr, pi, rr, ri, kr, ki, out),
-            _ => fused::<8>(pr, pi, rr, ri, kr, ki, &mut out[..8]),
+        let mut src = steps - 1;
+        let mut dst = 0;
+        // SAFETY (all calls): the caller's bounds (see `advance_block`) cover slots 0..steps.
+        while dst + S <= steps {
+            unsafe { block::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
+            src = dst + S - 1;
+            dst += S;
+        }
+        while dst < steps {
+            unsafe { block::<1, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
+            src = dst;
+            dst += 1;
+        }
+    }
+
+    /// See [`super::advance_block`]; the caller checked the lengths.
+    #[target_feature(enable = "avx512f")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn advance_block(
+        steps: usize,
+        ncp: usize,
+        m: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        macro_rules! run {
+            ($s:literal, $m:literal) => {
+                blocks::<$s, $m>(steps, ncp, ph_re, ph_im, rr, ri, kr, ki, out)
+            };
+        }
+        // SAFETY: the caller's bounds.
+        unsafe {
+            match m {
+                0 => run!(4, 0),
+                1 => run!(4, 1),
+                2 => run!(4, 2),
+                3 => run!(4, 3),
+                4 => run!(4, 4),
+                5 => run!(3, 5),
+                6 => run!(3, 6),
+                7 => run!(3, 7),
+                _ => run!(3, 8),
+            }
         }
     }
 
@@ -554,16 +644,10 @@ mod avx2 {
         reduce(lo, hi)
     }
 
-    /// Rotate the 4 values at `o` (caller: o + 4 ≤ every length).
+    /// Rotate the 4 values at `o` in place (caller: o + 4 ≤ every length).
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn rot_at(
-        pr: &mut [f64],
-        pi: &mut [f64],
-        rr: &[f64],
-        ri: &[f64],
-        o: usize,
-    ) -> (__m256d, __m256d) {
+    unsafe fn rot_at(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64], o: usize) {
         // SAFETY: the caller's bound.
         unsafe {
             let (nr, ni) = rot(
@@ -574,7 +658,6 @@ mod avx2 {
             );
             _mm256_storeu_pd(pr.as_mut_ptr().add(o), nr);
             _mm256_storeu_pd(pi.as_mut_ptr().add(o), ni);
-            (nr, ni)
         }
     }
 
@@ -593,122 +676,202 @@ mod avx2 {
         rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
     }
 
-    /// One half (`half` = 0: lanes 0-3, 4: lanes 4-7) of the fused kernel for `M` channels.
+    /// `S` steps of one half of every block (`h` = 0: lanes 0-3, 4: lanes 4-7) for `M`
+    /// channels, as `avx512::block` does for whole blocks; returns the accumulators.
+    /// Caller: the bounds of `avx512::block`.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
     #[allow(clippy::too_many_arguments)]
-    fn fused_half<const M: usize>(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    unsafe fn block_half<const S: usize, const M: usize>(
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        src: usize,
+        dst: usize,
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
-        blocks: usize,
-        half: usize,
-    ) -> [__m256d; M] {
-        let mut acc = [_mm256_setzero_pd(); M];
-        for b in 0..blocks {
-            let o = b * LANES + half;
-            let k = b * M * LANES + half;
-            // SAFETY: the caller's block count bounds o + 4 by the phasor lengths and
-            // k + 8(M − 1) + 4 by the packed ones.
+        h: usize,
+    ) -> [[__m256d; M]; S] {
+        let mut acc = [[_mm256_setzero_pd(); M]; S];
+        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
+        for b in 0..ncp / LANES {
+            let o = b * LANES + h;
+            let k = b * M * LANES + h;
+            // SAFETY: the caller's bounds.
             unsafe {
-                let (nr, ni) = rot_at(pr, pi, rr, ri, o);
-                for (ch, a) in acc.iter_mut().enumerate() {
-                    let c = k + ch * LANES;
-                    *a = _mm256_fmadd_pd(_mm256_loadu_pd(kr.as_ptr().add(c)), nr, *a);
-                    *a = _mm256_fnmadd_pd(_mm256_loadu_pd(ki.as_ptr().add(c)), ni, *a);
+                let c = _mm256_loadu_pd(rr.as_ptr().add(o));
+                let d = _mm256_loadu_pd(ri.as_ptr().add(o));
+                let mut x = _mm256_loadu_pd(pr.add(src * ncp + o));
+                let mut y = _mm256_loadu_pd(pi.add(src * ncp + o));
+                for (j, aj) in acc.iter_mut().enumerate() {
+                    (x, y) = rot(x, y, c, d);
+                    _mm256_storeu_pd(pr.add((dst + j) * ncp + o), x);
+                    _mm256_storeu_pd(pi.add((dst + j) * ncp + o), y);
+                    for (ch, a) in aj.iter_mut().enumerate() {
+                        let e = k + ch * LANES;
+                        *a = _mm256_fmadd_pd(_mm256_loadu_pd(kr.as_ptr().add(e)), x, *a);
+                        *a = _mm256_fnmadd_pd(_mm256_loadu_pd(ki.as_ptr().add(e)), y, *a);
+                    }
                 }
             }
         }
         acc
     }
 
-    /// Both halves in one pass, for M ≤ 4 (2M accumulators fit the 16 registers): the low
-    /// and the high half's accumulator chains then run side by side, which matters when
-    /// their latency (2 FMAs per block) and not the throughput bounds the loop (M ≤ 2).
+    /// Both halves of every block in one pass (for `S M ≤ 4`: the `4 S M` accumulators and
+    /// the 8 phasor and rotation registers fit the 16), so that the chains of the two
+    /// halves run side by side.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn fused_both<const M: usize>(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    unsafe fn block_both<const S: usize, const M: usize>(
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        src: usize,
+        dst: usize,
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
-        blocks: usize,
-    ) -> ([__m256d; M], [__m256d; M]) {
-        let mut lo = [_mm256_setzero_pd(); M];
-        let mut hi = [_mm256_setzero_pd(); M];
-        for b in 0..blocks {
+    ) -> ([[__m256d; M]; S], [[__m256d; M]; S]) {
+        let mut lo = [[_mm256_setzero_pd(); M]; S];
+        let mut hi = [[_mm256_setzero_pd(); M]; S];
+        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
+        for b in 0..ncp / LANES {
             let o = b * LANES;
             let k = b * M * LANES;
-            // SAFETY: as in `fused_half`, for both halves.
+            // SAFETY: the caller's bounds.
             unsafe {
-                let (lr, li) = rot_at(pr, pi, rr, ri, o);
-                let (hr, hi_) = rot_at(pr, pi, rr, ri, o + 4);
-                for ch in 0..M {
-                    let c = k + ch * LANES;
-                    let (a, b) = (kr.as_ptr().add(c), ki.as_ptr().add(c));
-                    lo[ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a), lr, lo[ch]);
-                    hi[ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), hr, hi[ch]);
-                    lo[ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(b), li, lo[ch]);
-                    hi[ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(b.add(4)), hi_, hi[ch]);
+                let (s, r) = (src * ncp + o, o + 4);
+                let (cl, dl) = (_mm256_loadu_pd(rr.as_ptr().add(o)), _mm256_loadu_pd(ri.as_ptr().add(o)));
+                let (ch_, dh) = (_mm256_loadu_pd(rr.as_ptr().add(r)), _mm256_loadu_pd(ri.as_ptr().add(r)));
+                let (mut xl, mut yl) = (_mm256_loadu_pd(pr.add(s)), _mm256_loadu_pd(pi.add(s)));
+                let (mut xh, mut yh) = (_mm256_loadu_pd(pr.add(s + 4)), _mm256_loadu_pd(pi.add(s + 4)));
+                for j in 0..S {
+                    (xl, yl) = rot(xl, yl, cl, dl);
+                    (xh, yh) = rot(xh, yh, ch_, dh);
+                    let t = (dst + j) * ncp + o;
+                    _mm256_storeu_pd(pr.add(t), xl);
+                    _mm256_storeu_pd(pr.add(t + 4), xh);
+                    _mm256_storeu_pd(pi.add(t), yl);
+                    _mm256_storeu_pd(pi.add(t + 4), yh);
+                    for ch in 0..M {
+                        let (a, e) = (kr.as_ptr().add(k + ch * LANES), ki.as_ptr().add(k + ch * LANES));
+                        lo[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a), xl, lo[j][ch]);
+                        hi[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), xh, hi[j][ch]);
+                        lo[j][ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(e), yl, lo[j][ch]);
+                        hi[j][ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(e.add(4)), yh, hi[j][ch]);
+                    }
                 }
             }
         }
         (lo, hi)
     }
 
+    /// `S` steps for `M` channels (slot `src` → slots `dst..dst + S`): both halves in one
+    /// pass when their accumulators fit the registers, else the low and the high half as
+    /// two passes. Caller: the bounds of `avx512::block`.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn fused<const M: usize>(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn block<const S: usize, const M: usize>(
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        src: usize,
+        dst: usize,
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        let blocks = (pr.len().min(pi.len()).min(rr.len()).min(ri.len()) / LANES)
-            .min(kr.len().min(ki.len()) / (M * LANES));
-        let (lo, hi) = if M <= 4 {
-            fused_both::<M>(pr, pi, rr, ri, kr, ki, blocks)
-        } else {
-            (
-                fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 0),
-                fused_half::<M>(pr, pi, rr, ri, kr, ki, blocks, 4),
-            )
+        // SAFETY: the caller's bounds.
+        let (lo, hi) = unsafe {
+            if S * M <= 4 {
+                block_both::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki)
+            } else {
+                (
+                    block_half::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, 0),
+                    block_half::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, 4),
+                )
+            }
         };
-        let done = blocks * LANES;
-        rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
-        for ((o, l), h) in out.iter_mut().zip(lo).zip(hi) {
-            *o = reduce(l, h);
+        for j in 0..S {
+            for ch in 0..M {
+                out[(dst + j) * M + ch] = reduce(lo[j][ch], hi[j][ch]);
+            }
         }
     }
 
+    /// `steps` steps for `M` channels in sub-blocks of `S` steps, then single steps.
+    #[inline]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn advance_eval(
-        pr: &mut [f64],
-        pi: &mut [f64],
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn blocks<const S: usize, const M: usize>(
+        steps: usize,
+        ncp: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
         rr: &[f64],
         ri: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        match out.len() {
-            0 => rotate(pr, pi, rr, ri),
-            1 => fused::<1>(pr, pi, rr, ri, kr, ki, out),
-            2 => fused::<2>(pr, pi, rr, ri, kr, ki, out),
-            3 => fused::<3>(pr, pi, rr, ri, kr, ki, out),
-            4 => fused::<4>(pr, pi, rr, ri, kr, ki, out),
-            5 => fused::<5>(pr, pi, rr, ri, kr, ki, out),
-            6 => fused::<6>(pr, pi, rr, ri, kr, ki, out),
-            7 => fused::<7>(pr, pi, rr, ri, kr, ki, out),
-            _ => fused::<8>(pr, pi, rr, ri, kr, ki, &mut out[..8]),
+        let mut src = steps - 1;
+        let mut dst = 0;
+        // SAFETY (all calls): the caller's bounds (see `advance_block`) cover slots 0..steps.
+        while dst + S <= steps {
+            unsafe { block::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
+            src = dst + S - 1;
+            dst += S;
+        }
+        while dst < steps {
+            unsafe { block::<1, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
+            src = dst;
+            dst += 1;
+        }
+    }
+
+    /// See [`super::advance_block`]; the caller checked the lengths. Sub-blocks of `S`
+    /// steps with `S M` accumulators: both halves in one pass for S M ≤ 4, else one half
+    /// per pass with S M ≤ 12.
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn advance_block(
+        steps: usize,
+        ncp: usize,
+        m: usize,
+        ph_re: &mut [f64],
+        ph_im: &mut [f64],
+        rr: &[f64],
+        ri: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        out: &mut [f64],
+    ) {
+        macro_rules! run {
+            ($s:literal, $m:literal) => {
+                blocks::<$s, $m>(steps, ncp, ph_re, ph_im, rr, ri, kr, ki, out)
+            };
+        }
+        // SAFETY: the caller's bounds.
+        unsafe {
+            match m {
+                0 => run!(4, 0),
+                1 => run!(4, 1),
+                2 => run!(2, 2),
+                3 => run!(1, 3),
+                4 => run!(1, 4),
+                5 => run!(2, 5),
+                6 => run!(2, 6),
+                7 => run!(1, 7),
+                _ => run!(1, 8),
+            }
         }
     }
 
@@ -830,10 +993,132 @@ fn rotate_level(level: u8, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64
 }
 
 /// Advance unit phasors `p ← p·r` (lengths: multiples of 8; the shortest slice's length is
-/// rotated).
+/// rotated). The reference of the phasor bits in the tests; the stepper rotates with
+/// [`advance_block`].
 #[inline]
+#[allow(dead_code)]
 pub(crate) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_level(level(), pr, pi, rr, ri)
+}
+
+/// Steps per time block of a bank with `m` tracked channels: the phasor slots it keeps (see
+/// [`advance_block`]). A function of `m` only, not of the instruction set, so the slots and
+/// the bits are the same everywhere.
+pub(crate) const fn block_steps(m: usize) -> usize {
+    if m <= 4 {
+        4
+    } else {
+        3
+    }
+}
+
+/// [`advance_block`] with the implementation `isa` (the baseline if `isa` is not
+/// [`supported`]).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+#[allow(dead_code)]
+pub(crate) fn advance_block_on(
+    isa: Isa,
+    steps: usize,
+    ncp: usize,
+    ph_re: &mut [f64],
+    ph_im: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    packed_re: &[f64],
+    packed_im: &[f64],
+    out: &mut [f64],
+) {
+    advance_block_level(
+        checked(isa),
+        steps,
+        ncp,
+        ph_re,
+        ph_im,
+        rr,
+        ri,
+        packed_re,
+        packed_im,
+        out,
+    )
+}
+
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn advance_block_level(
+    level: u8,
+    steps: usize,
+    ncp: usize,
+    ph_re: &mut [f64],
+    ph_im: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    packed_re: &[f64],
+    packed_im: &[f64],
+    out: &mut [f64],
+) {
+    if steps == 0 || ncp == 0 {
+        return;
+    }
+    let m = out.len() / steps;
+    assert!(
+        ncp % LANES == 0
+            && m <= 8
+            && out.len() == steps * m
+            && ph_re.len() >= steps * ncp
+            && ph_im.len() >= steps * ncp
+            && rr.len() >= ncp
+            && ri.len() >= ncp
+            && packed_re.len() >= m * ncp
+            && packed_im.len() >= m * ncp,
+        "advance_block: {steps} slots of {ncp} components, {} outputs: lengths do not match",
+        out.len()
+    );
+    let (kr, ki) = (packed_re, packed_im);
+    match level {
+        // SAFETY: see `re_dot_level`; the lengths were checked above.
+        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        3 => unsafe { avx512::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
+        #[cfg(target_arch = "x86_64")]
+        2 => unsafe { avx2::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
+        _ => advance_block_base(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out),
+    }
+}
+
+/// Advance the phasors by `steps` steps and evaluate `m = out.len() / steps` (at most 8)
+/// packed channels (see [`pack`]) at each of them. The phasors are `steps` slots of `ncp`
+/// (a multiple of 8) components, slot `s` at `s ncp` in `ph_re`, `ph_im`: slot `steps − 1`
+/// holds those of the current step k on entry; on return slot `j` holds those of step
+/// k + 1 + j (the successive rotations, bitwise what `steps` calls of [`rotate`] give) and
+/// `out[j m + c]` channel `c` at them (bitwise [`re_dot`] of its coefficients at slot `j`).
+/// The coefficients are read once per sub-block of steps whose accumulators fit the
+/// registers (AVX-512: 4 steps for m ≤ 6, 3 for m = 7, 8). Panics if a length does not
+/// match.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn advance_block(
+    steps: usize,
+    ncp: usize,
+    ph_re: &mut [f64],
+    ph_im: &mut [f64],
+    rr: &[f64],
+    ri: &[f64],
+    packed_re: &[f64],
+    packed_im: &[f64],
+    out: &mut [f64],
+) {
+    advance_block_level(
+        level(),
+        steps,
+        ncp,
+        ph_re,
+        ph_im,
+        rr,
+        ri,
+        packed_re,
+        packed_im,
+        out,
+    )
 }
 
 /// [`advance_eval`] with the implementation `isa` (the baseline if `isa` is not
@@ -851,35 +1136,16 @@ pub(crate) fn advance_eval_on(
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    advance_eval_level(checked(isa), pr, pi, rr, ri, packed_re, packed_im, out)
+    let m = out.len().min(8);
+    let ncp = pr.len();
+    advance_block_on(isa, 1, ncp, pr, pi, rr, ri, packed_re, packed_im, &mut out[..m])
 }
 
+/// One step of [`advance_block`] in place: advance the phasors (length a multiple of 8) and
+/// evaluate up to 8 packed channels at the new phasors into `out` (with more than 8 outputs
+/// only the first 8 are written).
 #[inline]
-#[allow(clippy::too_many_arguments)]
-fn advance_eval_level(
-    level: u8,
-    pr: &mut [f64],
-    pi: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
-    packed_re: &[f64],
-    packed_im: &[f64],
-    out: &mut [f64],
-) {
-    match level {
-        // SAFETY: see `re_dot_level`.
-        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
-        3 => unsafe { avx512::advance_eval(pr, pi, rr, ri, packed_re, packed_im, out) },
-        #[cfg(target_arch = "x86_64")]
-        2 => unsafe { avx2::advance_eval(pr, pi, rr, ri, packed_re, packed_im, out) },
-        _ => advance_eval_base(pr, pi, rr, ri, packed_re, packed_im, out),
-    }
-}
-
-/// Advance the phasors and evaluate up to 8 packed channels (see [`pack`]) at the new phasors
-/// into `out` (bitwise equal to [`rotate`] followed by [`re_dot`] on each channel; with more
-/// than 8 outputs only the first 8 are written).
-#[inline]
+#[allow(dead_code)]
 pub(crate) fn advance_eval(
     pr: &mut [f64],
     pi: &mut [f64],
@@ -889,7 +1155,9 @@ pub(crate) fn advance_eval(
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    advance_eval_level(level(), pr, pi, rr, ri, packed_re, packed_im, out)
+    let m = out.len().min(8);
+    let ncp = pr.len();
+    advance_block(1, ncp, pr, pi, rr, ri, packed_re, packed_im, &mut out[..m])
 }
 
 /// Pack channels (each a slice of padded length) block-wise for [`advance_eval`]: per block of

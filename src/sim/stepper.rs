@@ -352,8 +352,15 @@ struct Bank {
     omega: Vec<f64>,
     rot_re: kernel::AlignedVec,
     rot_im: kernel::AlignedVec,
+    /// Phasors of the `steps` steps of the current time block, slot `s` at `s ncp` (slot
+    /// 0 is also what `new` fills: the phasors at t0 with one slot).
     p_re: kernel::AlignedVec,
     p_im: kernel::AlignedVec,
+    /// Slots of a time block (`kernel::block_steps` of the tracked count; 1 until
+    /// `set_tracked`).
+    steps: usize,
+    /// The slot of the current step.
+    cur: usize,
     /// State channels: n rows of `ncp` (row j contiguous).
     x_re: kernel::AlignedVec,
     x_im: kernel::AlignedVec,
@@ -363,10 +370,12 @@ struct Bank {
     /// Force channels: 2 rows of `ncp`.
     f_re: kernel::AlignedVec,
     f_im: kernel::AlignedVec,
-    /// Tracked output channels packed for `kernel::advance_eval`.
+    /// Tracked output channels packed for `kernel::advance_block`.
     packed_re: kernel::AlignedVec,
     packed_im: kernel::AlignedVec,
-    /// Values of the tracked channels at the current phasors.
+    /// Number of tracked channels.
+    m: usize,
+    /// Values of the tracked channels at every slot's phasors (slot `s` at `s m`).
     tracked: Vec<f64>,
 }
 
@@ -396,6 +405,8 @@ impl Bank {
             rot_im: kernel::AlignedVec::zeros(ncp),
             p_re: kernel::AlignedVec::zeros(ncp),
             p_im: kernel::AlignedVec::zeros(ncp),
+            steps: 1,
+            cur: 0,
             x_re: kernel::AlignedVec::zeros(n * ncp),
             x_im: kernel::AlignedVec::zeros(n * ncp),
             y_re: kernel::AlignedVec::zeros(p * ncp),
@@ -404,6 +415,7 @@ impl Bank {
             f_im: kernel::AlignedVec::zeros(2 * ncp),
             packed_re: kernel::AlignedVec::default(),
             packed_im: kernel::AlignedVec::default(),
+            m: 0,
             tracked: Vec::new(),
         };
         let solver = ResponseSolver::new(plant);
@@ -435,7 +447,9 @@ impl Bank {
     }
 
     /// Track the output channels `rows` (at most 8): their values are then computed with every
-    /// phasor advance.
+    /// phasor advance, a time block of `kernel::block_steps(rows.len())` steps at a time. The
+    /// current phasors move to the last slot of the new block layout (bits unchanged), so
+    /// the next `advance` starts a block from them.
     fn set_tracked(&mut self, rows: &[usize]) {
         let ncp = self.ncp;
         let re: Vec<&[f64]> = rows
@@ -448,14 +462,57 @@ impl Bank {
             .collect();
         self.packed_re = kernel::pack(&re).into();
         self.packed_im = kernel::pack(&im).into();
-        self.tracked = vec![0.0; rows.len()];
+        self.m = rows.len();
+        let steps = kernel::block_steps(self.m);
+        let mut p_re = kernel::AlignedVec::zeros(steps * ncp);
+        let mut p_im = kernel::AlignedVec::zeros(steps * ncp);
+        p_re[(steps - 1) * ncp..].copy_from_slice(self.p_re());
+        p_im[(steps - 1) * ncp..].copy_from_slice(self.p_im());
+        (self.p_re, self.p_im) = (p_re, p_im);
+        (self.steps, self.cur) = (steps, steps - 1);
+        self.tracked = vec![0.0; steps * self.m];
         self.refresh_tracked(rows);
     }
 
-    fn refresh_tracked(&mut self, rows: &[usize]) {
-        for (t, &r) in rows.iter().enumerate() {
-            self.tracked[t] = self.eval(&self.y_re, &self.y_im, r);
+    /// Set the current phasors to `e^{iω t}` (the plain bank at the end of the ramp) as the
+    /// last slot of a block, so the next `advance` starts a block from them; the tracked
+    /// values are stale until `refresh_tracked`.
+    fn set_phase(&mut self, t: f64) {
+        let ncp = self.ncp;
+        self.cur = self.steps - 1;
+        let base = self.cur * ncp;
+        for (i, w) in self.omega.iter().enumerate() {
+            let p0 = Complex64::from_polar(1.0, w * t);
+            self.p_re[base + i] = p0.re;
+            self.p_im[base + i] = p0.im;
         }
+    }
+
+    /// Evaluate the tracked channels `rows` at the current phasors (untracked path; bitwise
+    /// what the block kernel gives).
+    fn refresh_tracked(&mut self, rows: &[usize]) {
+        let base = self.cur * self.m;
+        for (t, &r) in rows.iter().enumerate() {
+            self.tracked[base + t] = self.eval(&self.y_re, &self.y_im, r);
+        }
+    }
+
+    /// The phasors of the current step (real parts).
+    #[inline]
+    fn p_re(&self) -> &[f64] {
+        &self.p_re[self.cur * self.ncp..(self.cur + 1) * self.ncp]
+    }
+
+    /// The phasors of the current step (imaginary parts).
+    #[inline]
+    fn p_im(&self) -> &[f64] {
+        &self.p_im[self.cur * self.ncp..(self.cur + 1) * self.ncp]
+    }
+
+    /// Tracked channel `t` at the current step.
+    #[inline]
+    fn tracked_value(&self, t: usize) -> f64 {
+        self.tracked[self.cur * self.m + t]
     }
 
     /// Append an output row `Σ_j w_j Y_j + pattern[r] c_src` per component, component `i`
@@ -483,12 +540,20 @@ impl Bank {
         self.y_im.extend_from_slice(&im);
     }
 
+    /// One step: the next slot of the current time block, or, after its last one, a new
+    /// block of `steps` steps from it (`kernel::advance_block`: the rotations and the
+    /// tracked values of all of them in one pass over the components).
     #[inline]
     fn advance(&mut self) {
-        if self.tracked.is_empty() {
-            kernel::rotate(&mut self.p_re, &mut self.p_im, &self.rot_re, &self.rot_im);
-        } else {
-            kernel::advance_eval(
+        if self.cur + 1 < self.steps {
+            self.cur += 1;
+            return;
+        }
+        self.cur = 0;
+        if self.nc > 0 {
+            kernel::advance_block(
+                self.steps,
+                self.ncp,
                 &mut self.p_re,
                 &mut self.p_im,
                 &self.rot_re,
@@ -506,7 +571,7 @@ impl Bank {
             return 0.0;
         }
         let (a, b) = Self::channel(re, im, row, self.ncp);
-        kernel::re_dot(a, b, &self.p_re, &self.p_im)
+        kernel::re_dot(a, b, self.p_re(), self.p_im())
     }
 
     /// Σ_i |X_i| (Euclidean norm of each component's state amplitude).
@@ -771,11 +836,7 @@ impl Stepper for ExactStepper {
         if self.k == self.ramp_steps {
             // Switch banks at t_r: keep x continuous.
             let t = self.k as f64 * self.h;
-            for i in 0..self.plain.len() {
-                let p0 = Complex64::from_polar(1.0, self.plain.omega[i] * t);
-                self.plain.p_re[i] = p0.re;
-                self.plain.p_im[i] = p0.im;
-            }
+            self.plain.set_phase(t);
             let tracked = std::mem::take(&mut self.tracked);
             self.plain.refresh_tracked(&tracked);
             self.tracked = tracked;
@@ -813,7 +874,7 @@ impl Stepper for ExactStepper {
             t => {
                 let t = t as usize;
                 let acc = self.d[2 * j] * u[0] + self.d[2 * j + 1] * u[1] + self.tracked_cx[t];
-                acc + self.active().tracked[t]
+                acc + self.active().tracked_value(t)
             }
         }
     }

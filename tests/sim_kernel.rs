@@ -47,10 +47,9 @@ fn bits(v: &[f64]) -> Vec<u64> {
 fn isas() -> Vec<Isa> {
     #[cfg(target_arch = "x86_64")]
     {
-        // AVX-512 only in builds with the cargo feature `avx512`.
         assert_eq!(
             kernel::supported(Isa::Avx512),
-            cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f")
+            std::arch::is_x86_feature_detected!("avx512f")
         );
         assert_eq!(
             kernel::supported(Isa::Avx2),
@@ -185,7 +184,18 @@ fn advance_block_equals_step_by_step_rotation_and_re_dot_on_every_isa() {
     let (mut br, mut bi) = (pr.clone(), pi.clone());
     let (mut x, mut y) = ([0.0; 1], [0.0; 1]);
     kernel::advance_block(1, 208, &mut ar, &mut ai, &rr, &ri, &ch, &ch, &mut x);
-    kernel::advance_block_on(Isa::Baseline, 1, 208, &mut br, &mut bi, &rr, &ri, &ch, &ch, &mut y);
+    kernel::advance_block_on(
+        Isa::Baseline,
+        1,
+        208,
+        &mut br,
+        &mut bi,
+        &rr,
+        &ri,
+        &ch,
+        &ch,
+        &mut y,
+    );
     assert_eq!((bits(&ar), x[0].to_bits()), (bits(&br), y[0].to_bits()));
 }
 
@@ -412,7 +422,7 @@ fn time_blocked_stepper_equals_the_per_step_one_bitwise() {
             omega_e_rad_s: 0.4 + 0.09 * i as f64 + 0.01 * rng.uniform(),
             f3_n: Complex64::new(rng.normal(), rng.normal()),
             f5_nm: Complex64::new(rng.normal(), rng.normal()),
-            phase_rad: rng.uniform_in(0.0, 6.28),
+            phase_rad: rng.uniform_in(0.0, std::f64::consts::TAU),
         })
         .collect();
     let wave: Vec<Complex64> = (0..37)

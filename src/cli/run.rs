@@ -225,7 +225,7 @@ impl Observer for Progress {
     }
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
         self.count += 1;
-        if !self.enabled || self.count % 2048 != 0 {
+        if !self.enabled || !self.count.is_multiple_of(2048) {
             return Ok(());
         }
         match &self.bar {

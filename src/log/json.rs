@@ -316,7 +316,7 @@ impl JsonBuf {
         let mut width = 0;
         if frac != 0 {
             width = 9;
-            while frac % 10 == 0 {
+            while frac.is_multiple_of(10) {
                 frac /= 10;
                 width -= 1;
             }
@@ -487,7 +487,7 @@ fn write_rounded(out: &mut Vec<u8>, v: f64, digits: u8, max_decimals: i32, keep_
     } else {
         let mut f = e as usize;
         if !keep_zeros {
-            while f > 0 && x % 10 == 0 {
+            while f > 0 && x.is_multiple_of(10) {
                 x /= 10;
                 f -= 1;
             }

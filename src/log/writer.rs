@@ -682,7 +682,7 @@ impl<W: LogSink> McapLogger<W> {
         self.last_step = Some(s.step);
         self.last_t_ns = Some(t_ns);
         self.last_t_s = s.t_s;
-        if s.step % self.log_every != 0 {
+        if !s.step.is_multiple_of(self.log_every) {
             return Ok(());
         }
         self.format_step(s);
@@ -704,7 +704,7 @@ impl<W: LogSink> McapLogger<W> {
             }
         }
         let wave = match self.viz_wave_channel {
-            Some(ch) if self.logged_steps % self.wave_every == 0 => {
+            Some(ch) if self.logged_steps.is_multiple_of(self.wave_every) => {
                 let points = self.profile.iter().map(|&(x, y, src)| {
                     let z = match src {
                         0 => s.wave_bow_m,

@@ -175,7 +175,7 @@ impl Nsga2Config {
 
     /// Check every value; `n_var`, `n_obj` come from the problem.
     pub fn validate(&self, n_obj: usize) -> Result<(), InvalidInput> {
-        if self.pop_size < 4 || self.pop_size % 2 != 0 {
+        if self.pop_size < 4 || !self.pop_size.is_multiple_of(2) {
             return Err(InvalidInput::new(
                 "pop_size",
                 self.pop_size,

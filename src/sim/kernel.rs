@@ -1,6 +1,7 @@
 //! The numerical kernels of the exact stepper: phasor rotation of the wave-component banks and
 //! the real parts of complex dot products `Re Σ_i c_i p_i`, alone or fused with the rotation
-//! for a packed set of tracked channels, and the plant update `x ← Φ x + Γ u`.
+//! for a packed set of tracked channels over a time block of steps, and the plant update
+//! `x ← Φ x + Γ u`.
 //!
 //! ## Bitwise reproducibility
 //!
@@ -17,28 +18,46 @@
 //! on every machine, for the fused and the stand-alone kernel alike (a channel evaluated on
 //! demand equals the tracked value).
 //!
+//! ## Time blocks
+//!
+//! The wave parts of the tracked channels depend on time only, so [`advance_block`] advances
+//! a bank by a block of K steps at once ([`block_steps`]: K = 4 for up to 4 tracked channels,
+//! 3 for 5-8): per block of 8 components it loads the rotation and the phasors once, rotates
+//! K times in registers (storing every step's phasors into a slot of its own, so an
+//! untracked evaluation at any step of the block sees that step's phasors), and accumulates
+//! the K × M channel values from the registers, each coefficient loaded once per block of
+//! steps instead of once per step. Each (step, channel) accumulator still sees the
+//! components in the fixed order above, and the rotations are the successive single-step
+//! ones, so the bits are those of K single steps. In the closed loop the coefficients of 6
+//! channels (19.2 KB for 200 components) and the rest of the loop do not fit the 32 KB L1
+//! together; a step then streamed the coefficients from L2, which blocking divides by K.
+//!
 //! ## Instruction sets
 //!
 //! Three implementations, chosen once at run time ([`Isa`]); the instruction set changes the
 //! speed, never the bits:
 //!
-//! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it;
-//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves; for M > 4
-//!   the fused kernel runs the low and the high half as two passes over the blocks, so the M
-//!   accumulators of one half (at most 8 registers of the 16) stay in registers, for M ≤ 4
-//!   both halves in one pass;
-//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes (the rotation
-//!   alone keeps the AVX2 body, faster on Zen 4). Compiled only
-//!   with the cargo feature `avx512` (its intrinsics need rustc 1.89, above the crate's MSRV);
-//!   on AMD Zen 4, which splits 512-bit operations into two 256-bit halves, it runs at the
-//!   speed of the AVX2 path, so the default build loses nothing on that machine.
+//! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it, one step at
+//!   a time;
+//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves, sub-blocks
+//!   of S steps whose accumulators fit the 16 registers: both halves in one pass for
+//!   S M ≤ 4 (M = 0, 1: S = 4; M = 2: S = 2; M = 3, 4: S = 1), else the low and the high half
+//!   as two passes (M = 5, 6: S = 2; M = 7, 8: S = 1);
+//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes, the whole
+//!   block of K steps in one pass (K M ≤ 24 accumulators of the 32 registers; the
+//!   accumulation runs channel by channel over the K rotated phasors held in registers, so
+//!   each coefficient is loaded once). The rotation alone and the plant update keep the
+//!   AVX2 bodies in the dispatching functions (faster on Zen 4, where 512-bit operations
+//!   are split into two 256-bit halves); their AVX-512 bodies remain for `*_on`.
+//!
+//! On Zen 4 the two give the same FMA throughput (two 256-bit FMA pipes); AVX-512 wins by the
+//! 32 registers (a whole time block of 6 channels in registers, no second pass). Floor of
+//! the time-blocked kernel: (2M + 4) × 25 double-pumped FMA/multiply cycles per step for 200
+//! components, 400 cycles for M = 6.
 //!
 //! Explicit intrinsics because LLVM's own vectorisation of these loops for AVX-512 used
-//! gathers and scatters (3-5 × slower than AVX2). The fused kernel rotates a block of 8
-//! components in registers, stores it, and accumulates all M channels from the registers, so
-//! each phasor is loaded once per step. Per block of 8 components it costs 4 + 2M loads,
-//! 2 stores, 2 multiplies and 2 + 2M FMAs; the accumulator chains (2 dependent FMAs per block
-//! and channel) bound it from below by 2 FMA latencies per block, whatever M.
+//! gathers and scatters (3-5 × slower than AVX2). The `_mm512` intrinsics need rustc 1.89
+//! (the crate's `rust-version`).
 //!
 //! The `*_on` functions run a chosen implementation; the crate itself calls only the
 //! dispatching ones, the `*_on` are for `tests/sim_kernel.rs` (bitwise equality of the
@@ -164,7 +183,7 @@ fn level() -> u8 {
 
 #[cfg(target_arch = "x86_64")]
 fn detect() -> u8 {
-    if cfg!(feature = "avx512") && std::arch::is_x86_feature_detected!("avx512f") {
+    if std::arch::is_x86_feature_detected!("avx512f") {
         3
     } else if std::arch::is_x86_feature_detected!("avx2")
         && std::arch::is_x86_feature_detected!("fma")
@@ -285,7 +304,10 @@ fn advance_block_base(
     for j in 0..steps {
         let src = if j == 0 { steps - 1 } else { j - 1 };
         rotate_slot_base(ph_re, ph_im, rr, ri, ncp, src, j);
-        let (pr, pi) = (&ph_re[j * ncp..(j + 1) * ncp], &ph_im[j * ncp..(j + 1) * ncp]);
+        let (pr, pi) = (
+            &ph_re[j * ncp..(j + 1) * ncp],
+            &ph_im[j * ncp..(j + 1) * ncp],
+        );
         let o = &mut out[j * m..(j + 1) * m];
         match m {
             0 => {}
@@ -347,12 +369,9 @@ fn plant_update_base(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &m
 }
 
 // ---------------------------------------------------------------------------------------------
-// AVX-512F bodies: one 512-bit register = the 8 lanes of a block (cargo feature `avx512`:
-// the intrinsics and `target_feature(enable = "avx512f")` need rustc 1.89, above the crate's
-// MSRV).
+// AVX-512F bodies: one 512-bit register = the 8 lanes of a block.
 
-#[cfg(all(target_arch = "x86_64", feature = "avx512"))]
-#[allow(clippy::incompatible_msrv)] // the opt-in feature `avx512` documents rustc >= 1.89
+#[cfg(target_arch = "x86_64")]
 mod avx512 {
     use super::*;
 
@@ -407,7 +426,7 @@ mod avx512 {
     /// `M ncp` and `out` ≥ `(dst + S) M` values.
     #[inline]
     #[target_feature(enable = "avx512f")]
-    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     unsafe fn block<const S: usize, const M: usize>(
         ncp: usize,
         ph_re: &mut [f64],
@@ -746,10 +765,19 @@ mod avx2 {
             // SAFETY: the caller's bounds.
             unsafe {
                 let (s, r) = (src * ncp + o, o + 4);
-                let (cl, dl) = (_mm256_loadu_pd(rr.as_ptr().add(o)), _mm256_loadu_pd(ri.as_ptr().add(o)));
-                let (ch_, dh) = (_mm256_loadu_pd(rr.as_ptr().add(r)), _mm256_loadu_pd(ri.as_ptr().add(r)));
+                let (cl, dl) = (
+                    _mm256_loadu_pd(rr.as_ptr().add(o)),
+                    _mm256_loadu_pd(ri.as_ptr().add(o)),
+                );
+                let (ch_, dh) = (
+                    _mm256_loadu_pd(rr.as_ptr().add(r)),
+                    _mm256_loadu_pd(ri.as_ptr().add(r)),
+                );
                 let (mut xl, mut yl) = (_mm256_loadu_pd(pr.add(s)), _mm256_loadu_pd(pi.add(s)));
-                let (mut xh, mut yh) = (_mm256_loadu_pd(pr.add(s + 4)), _mm256_loadu_pd(pi.add(s + 4)));
+                let (mut xh, mut yh) = (
+                    _mm256_loadu_pd(pr.add(s + 4)),
+                    _mm256_loadu_pd(pi.add(s + 4)),
+                );
                 for j in 0..S {
                     (xl, yl) = rot(xl, yl, cl, dl);
                     (xh, yh) = rot(xh, yh, ch_, dh);
@@ -759,7 +787,10 @@ mod avx2 {
                     _mm256_storeu_pd(pi.add(t), yl);
                     _mm256_storeu_pd(pi.add(t + 4), yh);
                     for ch in 0..M {
-                        let (a, e) = (kr.as_ptr().add(k + ch * LANES), ki.as_ptr().add(k + ch * LANES));
+                        let (a, e) = (
+                            kr.as_ptr().add(k + ch * LANES),
+                            ki.as_ptr().add(k + ch * LANES),
+                        );
                         lo[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a), xl, lo[j][ch]);
                         hi[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), xh, hi[j][ch]);
                         lo[j][ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(e), yl, lo[j][ch]);
@@ -958,7 +989,7 @@ pub(crate) fn re_dot_on(isa: Isa, cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]
 fn re_dot_level(level: u8, cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
     match level {
         // SAFETY: a level is used only when its features were detected at run time.
-        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        #[cfg(target_arch = "x86_64")]
         3 => unsafe { avx512::re_dot(cr, ci, pr, pi) },
         #[cfg(target_arch = "x86_64")]
         2 => unsafe { avx2::re_dot(cr, ci, pr, pi) },
@@ -1062,7 +1093,7 @@ fn advance_block_level(
     }
     let m = out.len() / steps;
     assert!(
-        ncp % LANES == 0
+        ncp.is_multiple_of(LANES)
             && m <= 8
             && out.len() == steps * m
             && ph_re.len() >= steps * ncp
@@ -1077,7 +1108,7 @@ fn advance_block_level(
     let (kr, ki) = (packed_re, packed_im);
     match level {
         // SAFETY: see `re_dot_level`; the lengths were checked above.
-        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        #[cfg(target_arch = "x86_64")]
         3 => unsafe { avx512::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
         #[cfg(target_arch = "x86_64")]
         2 => unsafe { avx2::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
@@ -1138,7 +1169,18 @@ pub(crate) fn advance_eval_on(
 ) {
     let m = out.len().min(8);
     let ncp = pr.len();
-    advance_block_on(isa, 1, ncp, pr, pi, rr, ri, packed_re, packed_im, &mut out[..m])
+    advance_block_on(
+        isa,
+        1,
+        ncp,
+        pr,
+        pi,
+        rr,
+        ri,
+        packed_re,
+        packed_im,
+        &mut out[..m],
+    )
 }
 
 /// One step of [`advance_block`] in place: advance the phasors (length a multiple of 8) and
@@ -1204,7 +1246,7 @@ fn plant_update_level(
     );
     match level {
         // SAFETY: see `re_dot_level`; the lengths were checked above.
-        #[cfg(all(target_arch = "x86_64", feature = "avx512"))]
+        #[cfg(target_arch = "x86_64")]
         3 => unsafe { avx512::plant_update(phi, gamma, x, u, out) },
         #[cfg(target_arch = "x86_64")]
         2 => unsafe { avx2::plant_update(phi, gamma, x, u, out) },
@@ -1234,5 +1276,7 @@ pub(crate) fn plant_update_on(
 /// shorter than that layout.
 #[inline]
 pub(crate) fn plant_update(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &mut [f64]) {
-    plant_update_level(level(), phi, gamma, x, u, out)
+    // The AVX2 body also on AVX-512 machines: what the default build ran before AVX-512 was
+    // enabled by default (the AVX-512 body measured 1.1 × slower on Zen 4 for 14 states).
+    plant_update_level(level().min(2), phi, gamma, x, u, out)
 }

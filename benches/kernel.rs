@@ -135,6 +135,28 @@ fn bench_isa(c: &mut Criterion) {
                 })
             });
         }
+        for m in [1usize, 2, 4, 6, 8] {
+            let steps = kernel::block_steps(m);
+            let d = data(COMPONENTS, m, 7);
+            let (kre, kim) = packed(&d);
+            let ncp = d.pr.len();
+            let mut sr = kernel::AlignedVec::zeros(steps * ncp);
+            let mut si = kernel::AlignedVec::zeros(steps * ncp);
+            sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
+            si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
+            let mut out = vec![0.0; steps * m];
+            g.bench_function(
+                format!("{isa:?}/advance_block_200_m{m}_{steps}_steps"),
+                |b| {
+                    b.iter(|| {
+                        kernel::advance_block_on(
+                            isa, steps, ncp, &mut sr, &mut si, &d.rr, &d.ri, &kre, &kim, &mut out,
+                        );
+                        black_box(&out);
+                    })
+                },
+            );
+        }
         let mut d = data(COMPONENTS, 1, 8);
         g.bench_function(format!("{isa:?}/rotate_200"), |b| {
             b.iter(|| {

@@ -42,7 +42,7 @@
 //! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves, sub-blocks
 //!   of S steps whose accumulators fit the 16 registers: both halves in one pass for
 //!   S M ≤ 4 (M = 0, 1: S = 4; M = 2: S = 2; M = 3, 4: S = 1), else the low and the high half
-//!   as two passes (M = 5, 6: S = 2; M = 7, 8: S = 1);
+//!   as two passes, one step at a time (M = 5-8; more steps spilled registers);
 //! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes, the whole
 //!   block of K steps in one pass (K M ≤ 24 accumulators of the 32 registers; the
 //!   accumulation runs channel by channel over the K rotated phasors held in registers, so
@@ -870,7 +870,8 @@ mod avx2 {
 
     /// See [`super::advance_block`]; the caller checked the lengths. Sub-blocks of `S`
     /// steps with `S M` accumulators: both halves in one pass for S M ≤ 4, else one half
-    /// per pass with S M ≤ 12.
+    /// per pass, one step at a time (with 2 steps of 5 or 6 channels LLVM spilled 24-36
+    /// registers per block).
     #[target_feature(enable = "avx2,fma")]
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn advance_block(
@@ -898,8 +899,8 @@ mod avx2 {
                 2 => run!(2, 2),
                 3 => run!(1, 3),
                 4 => run!(1, 4),
-                5 => run!(2, 5),
-                6 => run!(2, 6),
+                5 => run!(1, 5),
+                6 => run!(1, 6),
                 7 => run!(1, 7),
                 _ => run!(1, 8),
             }

@@ -21,7 +21,10 @@
 //! measures a few signals per step pays for those only. Up to 8 outputs can be *tracked*
 //! ([`Stepper::track_outputs`]): their wave parts are accumulated in the same pass over the
 //! components as the phasor advance, and their `C x_h` once per step, so reading them costs a
-//! few flops (the closed loop tracks heave, pitch, their rates and accelerations). The
+//! few flops (the closed loop tracks heave, pitch, their rates and accelerations). The wave
+//! parts depend on time only, so the bank advances a time block of 3 or 4 steps per pass
+//! (`kernel::advance_block`), keeping every step's phasors and tracked values in slots; a
+//! step within the block only moves to the next slot. The
 //! kernels (`sim::kernel`) sum in a fixed 8-lane FMA order, so a tracked value is bitwise the
 //! untracked one, and the bits do not depend on the instruction set chosen at run time.
 //! Nothing lags by half a step: the forcing is integrated exactly, component by component.
@@ -342,7 +345,9 @@ fn rotate_plain(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
 
 /// A bank of sinusoids with per-channel complex coefficients (struct of arrays, zero-padded
 /// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked
-/// output channels whose values are evaluated in the same pass as the phasor rotation.
+/// output channels whose values are evaluated in the same pass as the phasor rotation, a
+/// time block of `steps` steps at a time (the phasors and tracked values of each step of the
+/// block in a slot of its own; `cur` is the current step's).
 #[derive(Debug, Clone)]
 struct Bank {
     /// Number of components.

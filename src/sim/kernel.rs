@@ -30,7 +30,9 @@
 //! components in the fixed order above, and the rotations are the successive single-step
 //! ones, so the bits are those of K single steps. In the closed loop the coefficients of 6
 //! channels (19.2 KB for 200 components) and the rest of the loop do not fit the 32 KB L1
-//! together; a step then streamed the coefficients from L2, which blocking divides by K.
+//! together; a step then streamed the coefficients from L2, which blocking divides by K
+//! (issue-3 run, perf, shared machine: the bank kernel went from 36 % to 21 % of the
+//! iteration, about 2.2 × less time against the unchanged set-up code).
 //!
 //! ## Instruction sets
 //!
@@ -48,7 +50,8 @@
 //!   accumulation runs channel by channel over the K rotated phasors held in registers, so
 //!   each coefficient is loaded once). The rotation alone and the plant update keep the
 //!   AVX2 bodies in the dispatching functions (faster on Zen 4, where 512-bit operations
-//!   are split into two 256-bit halves); their AVX-512 bodies remain for `*_on`.
+//!   are split into two 256-bit halves); the plant update's AVX-512 body remains for
+//!   `plant_update_on`.
 //!
 //! On Zen 4 the two give the same FMA throughput (two 256-bit FMA pipes); AVX-512 wins by the
 //! 32 registers (a whole time block of 6 channels in registers, no second pass). Floor of

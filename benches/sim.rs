@@ -161,7 +161,8 @@ fn bench_closed_loop(c: &mut Criterion) {
 /// at set-up (about 3 s, not timed), and so are the plant, waves and controller (the fit is
 /// not timed); each iteration
 /// builds the `Simulation` (stepper: matrix exponential, wave-bank solves) and runs it. Both
-/// plant choices.
+/// plant choices; `<plant>/loop_only` builds the `Simulation` outside the timed part (the
+/// 120,000 steps alone).
 fn bench_issue3(c: &mut Criterion) {
     use ridecontrol::metrics::{MetricsAccumulator, MetricsConfig};
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
@@ -218,7 +219,7 @@ fn bench_issue3(c: &mut Criterion) {
             ));
             h
         };
-        group.bench_function(id, |b| {
+        group.bench_function(id.clone(), |b| {
             b.iter_batched(
                 hook,
                 |mut hook| {
@@ -237,8 +238,70 @@ fn bench_issue3(c: &mut Criterion) {
                 BatchSize::LargeInput,
             )
         });
+        // The loop alone: the same run with the `Simulation` (stepper set-up) built outside
+        // the timed part, so the figure is the 120,000 steps only. With
+        // `RIDECONTROL_BENCH_CPU_TIME=1` the time is the thread's on-CPU time (Linux
+        // `/proc/thread-self/sched`) instead of wall time: steadier on a shared machine.
+        group.bench_function(format!("{id}/loop_only"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    let mut sim = Simulation::new(
+                        prepared.plant.clone(),
+                        &prepared.waves,
+                        prepared.sim.clone(),
+                    )
+                    .expect("sim");
+                    let mut hook = hook();
+                    let mut mcfg = MetricsConfig::new(run.dt_s, run.actuators.infos());
+                    mcfg.start_time_s = run.ramp_s;
+                    let mut m = MetricsAccumulator::new(mcfg);
+                    let t0 = BenchClock::now();
+                    sim.run_with(&mut hook, &mut m).expect("run");
+                    total += t0.elapsed();
+                    std::hint::black_box(m.summary());
+                }
+                total
+            })
+        });
     }
     group.finish();
+}
+
+/// Wall time, or the thread's on-CPU time when `RIDECONTROL_BENCH_CPU_TIME` is set (and
+/// `/proc/thread-self/sched` is readable).
+enum BenchClock {
+    Wall(std::time::Instant),
+    Cpu(u64),
+}
+
+/// The calling thread's on-CPU time \[ns\] from `/proc/thread-self/sched`
+/// (`se.sum_exec_runtime`, in ms with six decimals).
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/sched").ok()?;
+    let line = s.lines().find(|l| l.starts_with("se.sum_exec_runtime"))?;
+    let ms: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
+    Some((ms * 1e6).round() as u64)
+}
+
+impl BenchClock {
+    fn now() -> Self {
+        if std::env::var_os("RIDECONTROL_BENCH_CPU_TIME").is_some() {
+            if let Some(ns) = thread_cpu_ns() {
+                return Self::Cpu(ns);
+            }
+        }
+        Self::Wall(std::time::Instant::now())
+    }
+
+    fn elapsed(&self) -> std::time::Duration {
+        match self {
+            Self::Wall(t) => t.elapsed(),
+            Self::Cpu(ns) => {
+                std::time::Duration::from_nanos(thread_cpu_ns().unwrap_or(*ns).saturating_sub(*ns))
+            }
+        }
+    }
 }
 
 criterion_group!(benches, bench, bench_closed_loop, bench_issue3);

@@ -499,6 +499,16 @@ impl ActuatorSet {
         }
     }
 
+    /// Advance servo `i` by `dt` with command `bias + demand_rad` held and return its mean
+    /// angle over the step ([`Servo::update_mean`]): one actuator of
+    /// [`ActuatorSet::update_mean`]. Panics if `i` is out of range.
+    #[inline]
+    pub fn update_mean_one(&mut self, i: usize, demand_rad: f64, dt: f64) -> f64 {
+        let a = &mut self.actuators[i];
+        let bias = a.servo.limits().bias_rad;
+        a.servo.update_mean(bias + demand_rad, dt)
+    }
+
     /// Forces of every surface at the angles `angles_rad` (same order), into `out`, and the
     /// totals `(F3 [N], F5 [N·m])`; otherwise as [`ActuatorSet::forces`].
     #[allow(clippy::too_many_arguments)]

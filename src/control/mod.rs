@@ -310,6 +310,14 @@ pub trait Controller: Send {
     fn name(&self) -> &str;
     /// One sample: the demand to hold until the next call.
     fn update(&mut self, t: f64, dt: f64, y: &Measurement) -> ActuatorDemand;
+    /// [`Controller::update`] writing the demand into `out` instead of returning it (what the
+    /// simulation loop calls: the demand stays in one place, no copies per step). `out` holds
+    /// the demand of the previous call (as the loop passes it back every step). Default:
+    /// `*out = self.update(t, dt, y)`; an override must give the same values.
+    #[inline]
+    fn update_into(&mut self, t: f64, dt: f64, y: &Measurement, out: &mut ActuatorDemand) {
+        *out = self.update(t, dt, y);
+    }
     /// Forget all internal state (integrators, filters, hold).
     fn reset(&mut self);
     /// Per-loop internals of the last sample, for logging (empty if the controller has none).
@@ -372,6 +380,10 @@ pub struct Sampled {
     inner: Box<dyn Controller>,
     period_s: f64,
     next_k: u64,
+    /// `next_k T_s` (the due test's right side, formed when `next_k` changes).
+    next_t_s: f64,
+    /// `1e-9 T_s` (the due test's tolerance).
+    tol_s: f64,
     last_t: Option<f64>,
     held: ActuatorDemand,
     samples: u64,
@@ -389,6 +401,8 @@ impl Sampled {
             inner,
             period_s,
             next_k: 0,
+            next_t_s: 0.0,
+            tol_s: 1e-9 * period_s,
             last_t: None,
             held: ActuatorDemand::zeros(n_actuators),
             samples: 0,
@@ -408,7 +422,13 @@ impl Sampled {
     /// True when an update at `t` takes a new inner sample.
     #[inline]
     fn due(&self, t: f64) -> bool {
-        t + 1e-9 * self.period_s >= self.next_k as f64 * self.period_s
+        // t + 1e-9 T_s >= next_k T_s, both sides formed as they always were.
+        t + self.tol_s >= self.next_t_s
+    }
+
+    fn set_next_k(&mut self, k: u64) {
+        self.next_k = k;
+        self.next_t_s = k as f64 * self.period_s;
     }
 }
 
@@ -417,25 +437,36 @@ impl Controller for Sampled {
         self.inner.name()
     }
 
-    fn update(&mut self, t: f64, _dt: f64, y: &Measurement) -> ActuatorDemand {
+    fn update(&mut self, t: f64, dt: f64, y: &Measurement) -> ActuatorDemand {
+        let mut out = self.held;
+        self.update_into(t, dt, y, &mut out);
+        out
+    }
+
+    #[inline]
+    fn update_into(&mut self, t: f64, _dt: f64, y: &Measurement, out: &mut ActuatorDemand) {
         if self.due(t) {
             let h = match self.last_t {
                 Some(last) => t - last,
                 None => self.period_s,
             };
-            self.held = self.inner.update(t, h, y);
+            self.inner.update_into(t, h, y, out);
+            self.held = *out;
             self.last_t = Some(t);
             self.samples += 1;
-            // Next sample instant strictly after t.
-            let k = ((t + 1e-9 * self.period_s) / self.period_s).floor() as u64 + 1;
-            self.next_k = k.max(self.next_k + 1);
+            // Next sample instant strictly after t: floor(q) + 1 with q = (t + tol)/T_s. The
+            // float-to-integer cast truncates and saturates (NaN and negatives give 0), which
+            // for every q is `q.floor() as u64` without a call to `floor`.
+            let k = ((t + self.tol_s) / self.period_s) as u64 + 1;
+            self.set_next_k(k.max(self.next_k + 1));
+        } else {
+            *out = self.held;
         }
-        self.held
     }
 
     fn reset(&mut self) {
         self.inner.reset();
-        self.next_k = 0;
+        self.set_next_k(0);
         self.last_t = None;
         self.held = ActuatorDemand::zeros(self.held.len());
         self.samples = 0;

@@ -55,6 +55,12 @@ struct LoopState {
     derivative: f64,
     y_prev: f64,
     started: bool,
+    /// The step `h` the filter factors below were formed for (bits; NaN bits: none yet).
+    h_bits: u64,
+    /// `T_f/(T_f + h)` and `kd/(T_f + h)` for that `h` (the same divisions, done once per
+    /// distinct `h` instead of per sample).
+    a: f64,
+    b: f64,
 }
 
 impl LoopState {
@@ -64,6 +70,9 @@ impl LoopState {
             derivative: 0.0,
             y_prev: 0.0,
             started: false,
+            h_bits: f64::NAN.to_bits(),
+            a: 0.0,
+            b: 0.0,
         }
     }
 }
@@ -172,8 +181,14 @@ impl Controller for Pid {
         &self.name
     }
 
-    fn update(&mut self, _t: f64, dt: f64, y: &Measurement) -> ActuatorDemand {
+    fn update(&mut self, t: f64, dt: f64, y: &Measurement) -> ActuatorDemand {
         let mut demand = ActuatorDemand::zeros(self.n_actuators);
+        self.update_into(t, dt, y, &mut demand);
+        demand
+    }
+
+    fn update_into(&mut self, _t: f64, dt: f64, y: &Measurement, demand: &mut ActuatorDemand) {
+        *demand = ActuatorDemand::zeros(self.n_actuators);
         let h = dt.max(0.0);
         for ((spec, st), out) in self
             .specs
@@ -185,10 +200,23 @@ impl Controller for Pid {
             let e = spec.setpoint - meas;
             let p = spec.kp * e;
             if st.started {
+                let dy = meas - st.y_prev;
                 let denom = spec.derivative_filter_s + h;
                 if denom > 0.0 {
-                    st.derivative = spec.derivative_filter_s / denom * st.derivative
-                        - spec.kd / denom * (meas - st.y_prev);
+                    if spec.kd == 0.0 && st.derivative == 0.0 && dy.is_finite() {
+                        // No derivative gain and a zero filter state: the general update
+                        // (T_f/(T_f+h))·D − (kd/(T_f+h))·dy is D − kd·dy bit for bit (both
+                        // products are zeros with the signs of D and of kd·dy), without the
+                        // two divisions.
+                        st.derivative -= spec.kd * dy;
+                    } else {
+                        if h.to_bits() != st.h_bits {
+                            st.h_bits = h.to_bits();
+                            st.a = spec.derivative_filter_s / denom;
+                            st.b = spec.kd / denom;
+                        }
+                        st.derivative = st.a * st.derivative - st.b * dy;
+                    }
                 }
             } else {
                 st.started = true;
@@ -223,7 +251,6 @@ impl Controller for Pid {
             out.d = d;
             out.output = u;
         }
-        demand
     }
 
     fn reset(&mut self) {

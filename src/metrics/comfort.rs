@@ -195,6 +195,48 @@ impl WfFilter {
     }
 }
 
+/// [`WfFilter`] on several channels at once (struct of arrays, `LANES` lanes, the same
+/// coefficients for all): lane l gives bitwise what a [`WfFilter`] fed with lane l's samples
+/// gives (the same operations in the same order, per lane), in about half the instructions
+/// (the lanes pair up in vector registers).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct WfFilterLanes<const LANES: usize> {
+    /// Per section: `b0, b1, b2, a1, a2` of its biquad.
+    coef: [[f64; 5]; 4],
+    s1: [[f64; LANES]; 4],
+    s2: [[f64; LANES]; 4],
+}
+
+impl<const LANES: usize> WfFilterLanes<LANES> {
+    /// Filters for sample step `dt` \[s\] (as [`WfFilter::new`]).
+    pub(crate) fn new(dt: f64) -> Self {
+        let f = WfFilter::new(dt);
+        Self {
+            coef: f
+                .stages
+                .map(|q| [q.b[0], q.b[1], q.b[2], q.a[0], q.a[1]]),
+            s1: [[0.0; LANES]; 4],
+            s2: [[0.0; LANES]; 4],
+        }
+    }
+
+    /// Filter one sample per lane (as [`WfFilter::step`] per lane).
+    #[inline]
+    pub(crate) fn step(&mut self, a: [f64; LANES]) -> [f64; LANES] {
+        let mut x = a;
+        for ((c, s1), s2) in self.coef.iter().zip(&mut self.s1).zip(&mut self.s2) {
+            let mut y = [0.0; LANES];
+            for l in 0..LANES {
+                y[l] = c[0] * x[l] + s1[l];
+                s1[l] = c[1] * x[l] - c[3] * y[l] + s2[l];
+                s2[l] = c[2] * x[l] - c[4] * y[l];
+            }
+            x = y;
+        }
+        x
+    }
+}
+
 /// ISO 2631-1 motion-sickness incidence \[%\] from the dose value, `MSI = K_m MSDV_z` with
 /// `K_m = 1/3` (mixed population of adults).
 pub fn msi_iso(msdv_m_s1_5: f64) -> f64 {

@@ -44,6 +44,7 @@
 
 mod comfort;
 
+use comfort::WfFilterLanes;
 pub use comfort::{
     gaussian_mean_abs, msi_from_spectrum, msi_iso, msi_ohanlon_mccauley, normal_cdf, wf_parameters,
     wf_response, wf_weighted_rms, WfFilter,
@@ -80,48 +81,68 @@ impl MetricsConfig {
     }
 }
 
-/// Running sums for one vertical-acceleration channel.
+/// Lanes of the acceleration channels: bow, CG, stern, and a padding lane fed 0 (four lanes
+/// pair up in vector registers).
+const ACCEL_LANES: usize = 4;
+
+/// Running sums of the three vertical-acceleration channels (bow, CG, stern), as arrays over
+/// the channels: per channel exactly the sums one channel on its own would form.
 #[derive(Debug, Clone, PartialEq)]
-struct AccelChannel {
-    sum_sq: f64,
-    sum_abs: f64,
-    up_crossings: u64,
-    prev: f64,
+struct AccelChannels {
+    sum_sq: [f64; ACCEL_LANES],
+    sum_abs: [f64; ACCEL_LANES],
+    up_crossings: [u64; ACCEL_LANES],
+    prev: [f64; ACCEL_LANES],
+    /// A previous recorded sample exists (the same for every channel).
     has_prev: bool,
-    wf: WfFilter,
-    sum_aw_sq: f64,
+    wf: WfFilterLanes<ACCEL_LANES>,
+    sum_aw_sq: [f64; ACCEL_LANES],
 }
 
-impl AccelChannel {
+impl AccelChannels {
     fn new(dt: f64) -> Self {
         Self {
-            sum_sq: 0.0,
-            sum_abs: 0.0,
-            up_crossings: 0,
-            prev: 0.0,
+            sum_sq: [0.0; ACCEL_LANES],
+            sum_abs: [0.0; ACCEL_LANES],
+            up_crossings: [0; ACCEL_LANES],
+            prev: [0.0; ACCEL_LANES],
             has_prev: false,
-            wf: WfFilter::new(dt),
-            sum_aw_sq: 0.0,
+            wf: WfFilterLanes::new(dt),
+            sum_aw_sq: [0.0; ACCEL_LANES],
         }
     }
 
+    /// The Wf filter always runs (through the warm-up too); the sums only when `record`.
     #[inline]
-    fn add(&mut self, a: f64, record: bool) {
+    fn add(&mut self, a: [f64; ACCEL_LANES], record: bool) {
         let aw = self.wf.step(a);
         if record {
-            self.sum_sq += a * a;
-            self.sum_abs += a.abs();
-            self.sum_aw_sq += aw * aw;
-            if self.has_prev && self.prev < 0.0 && a >= 0.0 {
-                self.up_crossings += 1;
+            let has_prev = self.has_prev;
+            for l in 0..ACCEL_LANES {
+                self.sum_sq[l] += a[l] * a[l];
+                self.sum_abs[l] += a[l].abs();
+                self.sum_aw_sq[l] += aw[l] * aw[l];
+                let up = has_prev && self.prev[l] < 0.0 && a[l] >= 0.0;
+                self.up_crossings[l] += u64::from(up);
+                self.prev[l] = a[l];
             }
-            self.prev = a;
             self.has_prev = true;
         }
     }
+
+    /// Channel `l`'s sums `(sum_sq, sum_abs, up_crossings, sum_aw_sq)`.
+    fn channel(&self, l: usize) -> (f64, f64, u64, f64) {
+        (
+            self.sum_sq[l],
+            self.sum_abs[l],
+            self.up_crossings[l],
+            self.sum_aw_sq[l],
+        )
+    }
 }
 
-/// Running sums for one actuator.
+/// Running sums for one actuator, with the limits they are measured against (copied from its
+/// [`ActuatorInfo`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct ActuatorChannel {
     at_angle: u64,
@@ -131,6 +152,34 @@ struct ActuatorChannel {
     peak_cmd: f64,
     sum_excess_sq: f64,
     sum_dev_sq: f64,
+    min_rad: f64,
+    max_rad: f64,
+    bias_rad: f64,
+}
+
+impl ActuatorChannel {
+    fn new(info: &ActuatorInfo) -> Self {
+        Self {
+            min_rad: info.limits.min_rad,
+            max_rad: info.limits.max_rad,
+            bias_rad: info.limits.bias_rad,
+            ..Self::default()
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, command_rad: f64, actual_rad: f64, at_angle_limit: bool, at_rate_limit: bool) {
+        self.at_angle += u64::from(at_angle_limit);
+        self.entries += u64::from(at_angle_limit && !self.was_at_angle);
+        self.was_at_angle = at_angle_limit;
+        self.at_rate += u64::from(at_rate_limit);
+        self.peak_cmd = self.peak_cmd.max(command_rad.abs());
+        let excess =
+            (command_rad - self.max_rad).max(0.0) + (self.min_rad - command_rad).max(0.0);
+        self.sum_excess_sq += excess * excess;
+        let dev = actual_rad - self.bias_rad;
+        self.sum_dev_sq += dev * dev;
+    }
 }
 
 /// Streaming accumulator of the run statistics: feed it every step (as an [`Observer`] or
@@ -144,7 +193,7 @@ pub struct MetricsAccumulator {
     t_last: f64,
     sum_heave_sq: f64,
     sum_pitch_sq: f64,
-    accel: [AccelChannel; 3],
+    accel: AccelChannels,
     actuators: Vec<ActuatorChannel>,
     recording: bool,
 }
@@ -153,7 +202,7 @@ impl MetricsAccumulator {
     /// A fresh accumulator.
     pub fn new(config: MetricsConfig) -> Self {
         let dt = config.dt_s;
-        let n_act = config.actuators.len();
+        let actuators = config.actuators.iter().map(ActuatorChannel::new).collect();
         Self {
             config,
             n: 0,
@@ -161,12 +210,8 @@ impl MetricsAccumulator {
             t_last: 0.0,
             sum_heave_sq: 0.0,
             sum_pitch_sq: 0.0,
-            accel: [
-                AccelChannel::new(dt),
-                AccelChannel::new(dt),
-                AccelChannel::new(dt),
-            ],
-            actuators: vec![ActuatorChannel::default(); n_act],
+            accel: AccelChannels::new(dt),
+            actuators,
             recording: false,
         }
     }
@@ -186,13 +231,8 @@ impl MetricsAccumulator {
     ) {
         self.recording = t_s >= self.config.start_time_s;
         let rec = self.recording;
-        for (ch, a) in self
-            .accel
-            .iter_mut()
-            .zip([accel_bow_mps2, accel_cg_mps2, accel_stern_mps2])
-        {
-            ch.add(a, rec);
-        }
+        self.accel
+            .add([accel_bow_mps2, accel_cg_mps2, accel_stern_mps2, 0.0], rec);
         if !rec {
             return;
         }
@@ -219,20 +259,9 @@ impl MetricsAccumulator {
         if !self.recording {
             return;
         }
-        let (Some(ch), Some(info)) = (self.actuators.get_mut(i), self.config.actuators.get(i))
-        else {
-            return;
-        };
-        let l = &info.limits;
-        ch.at_angle += u64::from(at_angle_limit);
-        ch.entries += u64::from(at_angle_limit && !ch.was_at_angle);
-        ch.was_at_angle = at_angle_limit;
-        ch.at_rate += u64::from(at_rate_limit);
-        ch.peak_cmd = ch.peak_cmd.max(command_rad.abs());
-        let excess = (command_rad - l.max_rad).max(0.0) + (l.min_rad - command_rad).max(0.0);
-        ch.sum_excess_sq += excess * excess;
-        let dev = actual_rad - l.bias_rad;
-        ch.sum_dev_sq += dev * dev;
+        if let Some(ch) = self.actuators.get_mut(i) {
+            ch.add(command_rad, actual_rad, at_angle_limit, at_rate_limit);
+        }
     }
 
     /// Number of recorded steps.
@@ -246,20 +275,21 @@ impl MetricsAccumulator {
         let g = self.config.g;
         let duration = self.n as f64 * self.config.dt_s;
         let rms = |s: f64| (s / n).sqrt();
-        let point = |c: &AccelChannel| {
-            let mean_abs = c.sum_abs / n;
+        let point = |l: usize| {
+            let (sum_sq, sum_abs, up_crossings, sum_aw_sq) = self.accel.channel(l);
+            let mean_abs = sum_abs / n;
             let omega = if duration > 0.0 {
-                std::f64::consts::TAU * c.up_crossings as f64 / duration
+                std::f64::consts::TAU * up_crossings as f64 / duration
             } else {
                 0.0
             };
             let msi = msi_ohanlon_mccauley(mean_abs, omega, g);
-            let msdv = (c.sum_aw_sq * self.config.dt_s).sqrt();
-            let aw_rms = rms(c.sum_aw_sq);
+            let msdv = (sum_aw_sq * self.config.dt_s).sqrt();
+            let aw_rms = rms(sum_aw_sq);
             let msi_iso = msi_iso(aw_rms * self.config.exposure_s.sqrt());
-            (rms(c.sum_sq), msi, msdv, msi_iso, omega)
+            (rms(sum_sq), msi, msdv, msi_iso, omega)
         };
-        let [bow, cg, stern] = [&self.accel[0], &self.accel[1], &self.accel[2]].map(point);
+        let [bow, cg, stern] = [0, 1, 2].map(point);
         let actuators: Vec<ActuatorMetrics> = self
             .config
             .actuators
@@ -339,6 +369,7 @@ impl Observer for MetricsAccumulator {
         SampleDetail::Metrics
     }
 
+    #[inline]
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
         self.add_motion(
             s.t_s,
@@ -348,14 +379,15 @@ impl Observer for MetricsAccumulator {
             s.accel_cg_mps2,
             s.accel_stern_mps2,
         );
-        for (i, a) in s.actuators.iter().enumerate() {
-            self.add_actuator(
-                i,
-                a.command_rad,
-                a.actual_rad,
-                a.at_angle_limit,
-                a.at_rate_limit,
-            );
+        if self.recording {
+            for (ch, a) in self.actuators.iter_mut().zip(&s.actuators) {
+                ch.add(
+                    a.command_rad,
+                    a.actual_rad,
+                    a.at_angle_limit,
+                    a.at_rate_limit,
+                );
+            }
         }
         Ok(())
     }

@@ -62,7 +62,7 @@ use crate::actuators::{
     ActuatorSet, FoilInflow, LiftConstants, LiftMode, LinearLiftTerms, Surface, SurfaceForce,
     MAX_ACTUATORS, MIN_LIFT_SPEED_MPS,
 };
-use crate::control::{Controller, Measurement, SignalSet};
+use crate::control::{ActuatorDemand, Controller, Measurement, SignalSet};
 use crate::model::{
     ModelError, Plant, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
     OUT_PITCH_RATE, OUT_POINTS, STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
@@ -309,9 +309,13 @@ pub struct ClosedLoop {
     speed_mps: f64,
     dt_s: f64,
     ramp_s: f64,
-    demand: [f64; MAX_ACTUATORS],
-    /// Servo angles at t_k (before this step's advance), for the samples.
-    angles_now: [f64; MAX_ACTUATORS],
+    /// The controller's demand of the last step (written in place by
+    /// [`Controller::update_into`]).
+    demand: ActuatorDemand,
+    /// What the controller was given at the last step (reused: no per-step construction);
+    /// its actuator angles are the servo angles at t_k (before this step's advance), which
+    /// the samples show.
+    measurement: Measurement,
     /// Mean servo angles over [t_k, t_{k+1}] (the applied ones).
     angles_mean: [f64; MAX_ACTUATORS],
     orbital_w: [f64; MAX_ACTUATORS],
@@ -394,6 +398,7 @@ impl ClosedLoop {
                 ));
             }
         }
+        let n_actuators = actuators.len();
         let mut lift = [LiftConstants::default(); MAX_ACTUATORS];
         for (l, a) in lift.iter_mut().zip(actuators.actuators()) {
             *l = a.lift_constants(rho, speed_mps);
@@ -405,8 +410,8 @@ impl ClosedLoop {
             speed_mps,
             dt_s,
             ramp_s,
-            demand: [0.0; MAX_ACTUATORS],
-            angles_now: [0.0; MAX_ACTUATORS],
+            demand: ActuatorDemand::zeros(n_actuators),
+            measurement: Measurement::default(),
             angles_mean: [0.0; MAX_ACTUATORS],
             orbital_w: [0.0; MAX_ACTUATORS],
             forces: [SurfaceForce::default(); MAX_ACTUATORS],
@@ -433,24 +438,33 @@ impl ClosedLoop {
         self.accelerations = on;
     }
 
-    /// True when `s` is the sample of the step the last `forces` call was for (the servos have
-    /// then already moved on to t_{k+1}; the sample shows the angles at t_k). False for the
-    /// final sample of a run, taken without a `forces` call.
     /// Give the sample one named actuator entry per actuator (allocates on the first sample
     /// only; later samples are filled in place).
+    #[inline]
     fn ensure_actuator_slots(&self, s: &mut Sample) {
-        let acts = self.actuators.actuators();
-        if s.actuators.len() != acts.len() {
-            s.actuators = acts
-                .iter()
-                .map(|a| ActuatorSample {
-                    name: a.name().to_string(),
-                    ..Default::default()
-                })
-                .collect();
+        if s.actuators.len() != self.actuators.len() {
+            self.make_actuator_slots(s);
         }
     }
 
+    #[cold]
+    #[inline(never)]
+    fn make_actuator_slots(&self, s: &mut Sample) {
+        s.actuators = self
+            .actuators
+            .actuators()
+            .iter()
+            .map(|a| ActuatorSample {
+                name: a.name().to_string(),
+                ..Default::default()
+            })
+            .collect();
+    }
+
+    /// True when `s` is the sample of the step the last `forces` call was for (the servos have
+    /// then already moved on to t_{k+1}; the sample shows the angles at t_k). False for the
+    /// final sample of a run, taken without a `forces` call.
+    #[inline]
     fn sample_is_now(&self, s: &Sample) -> bool {
         s.t_s.to_bits() == self.t_s.to_bits()
     }
@@ -477,43 +491,55 @@ impl LoopHook for ClosedLoop {
                 bank.advance();
             }
         }
-        let mut y = Measurement {
-            t_s,
-            ..Measurement::default()
-        };
-        // Only what the controller reads, and only when it reads it.
-        if self.controller.reads_measurement_at(t_s) {
-            let set = self.measured;
-            let get = |s: SignalSet, out: usize| if set.contains(s) { m.output(out) } else { 0.0 };
-            y.heave_m = get(SignalSet::HEAVE, OUT_HEAVE);
-            y.heave_vel_mps = get(SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL);
-            y.heave_acc_mps2 = get(SignalSet::HEAVE_ACCELERATION, OUT_HEAVE_ACC);
-            y.pitch_rad = get(SignalSet::PITCH, OUT_PITCH);
-            y.pitch_rate_rad_s = get(SignalSet::PITCH_RATE, OUT_PITCH_RATE);
-            y.pitch_acc_rad_s2 = get(SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC);
-        }
-        self.actuators.angles_into(&mut y.actuator_angles_rad[..n]);
-        self.angles_now[..n].copy_from_slice(&y.actuator_angles_rad[..n]);
-        let d = self.controller.update(t_s, self.dt_s, &y);
-        for i in 0..n {
-            self.demand[i] = d.get(i);
-        }
-        // The servos move from t_k to t_{k+1} with this command held; the force uses their
-        // mean angle over the step.
+        // Only what the controller reads, and only when it reads it (the rest holds 0).
+        let y = &mut self.measurement;
+        y.t_s = t_s;
+        let reads = self.controller.reads_measurement_at(t_s);
+        let set = if reads { self.measured } else { SignalSet::NONE };
+        let get = |s: SignalSet, out: usize| if set.contains(s) { m.output(out) } else { 0.0 };
+        y.heave_m = get(SignalSet::HEAVE, OUT_HEAVE);
+        y.heave_vel_mps = get(SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL);
+        y.heave_acc_mps2 = get(SignalSet::HEAVE_ACCELERATION, OUT_HEAVE_ACC);
+        y.pitch_rad = get(SignalSet::PITCH, OUT_PITCH);
+        y.pitch_rate_rad_s = get(SignalSet::PITCH_RATE, OUT_PITCH_RATE);
+        y.pitch_acc_rad_s2 = get(SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC);
         self.actuators
-            .update_mean(&self.demand[..n], self.dt_s, &mut self.angles_mean[..n]);
+            .angles_into(&mut y.actuator_angles_rad[..n]);
+        self.controller
+            .update_into(t_s, self.dt_s, y, &mut self.demand);
         let inflow = match self.induced {
-            FoilInduced::FromMotions => FoilInflow {
-                heave_vel_mps: m.output(OUT_HEAVE_VEL),
-                pitch_rad: m.output(OUT_PITCH),
-                pitch_rate_rad_s: m.output(OUT_PITCH_RATE),
-                orbital_w_mps: 0.0,
-            },
+            FoilInduced::FromMotions => {
+                // The same outputs at the same instant: reuse what the controller measured.
+                let y = &self.measurement;
+                let again = |s: SignalSet, v: f64, out: usize| {
+                    if set.contains(s) {
+                        v
+                    } else {
+                        m.output(out)
+                    }
+                };
+                FoilInflow {
+                    heave_vel_mps: again(SignalSet::HEAVE_VELOCITY, y.heave_vel_mps, OUT_HEAVE_VEL),
+                    pitch_rad: again(SignalSet::PITCH, y.pitch_rad, OUT_PITCH),
+                    pitch_rate_rad_s: again(
+                        SignalSet::PITCH_RATE,
+                        y.pitch_rate_rad_s,
+                        OUT_PITCH_RATE,
+                    ),
+                    orbital_w_mps: 0.0,
+                }
+            }
             FoilInduced::Channel => FoilInflow::default(),
         };
         self.inflow = inflow;
+        // Per actuator: the servo moves from t_k to t_{k+1} with this command held, and the
+        // force uses its mean angle over the step.
         let (mut f3, mut f5) = (0.0, 0.0);
         for i in 0..n {
+            let mean = self
+                .actuators
+                .update_mean_one(i, self.demand.get(i), self.dt_s);
+            self.angles_mean[i] = mean;
             let c = &self.lift[i];
             let induced = match self.induced {
                 FoilInduced::FromMotions => c.induced_angle(&inflow),
@@ -528,7 +554,7 @@ impl LoopHook for ClosedLoop {
                     }
                 }
             };
-            let f = c.force(self.angles_mean[i], induced, LiftMode::ControlAndNonlinear);
+            let f = c.force(mean, induced, LiftMode::ControlAndNonlinear);
             f3 += f.force_n;
             f5 += f.moment_nm;
             self.forces[i] = f;
@@ -642,15 +668,16 @@ impl LoopHook for ClosedLoop {
         Ok(used)
     }
 
+    #[inline]
     fn fill_sample_motion(&self, s: &mut Sample) {
         let acts = self.actuators.actuators();
         self.ensure_actuator_slots(s);
         let now = self.sample_is_now(s);
         for (i, (a, out)) in acts.iter().zip(s.actuators.iter_mut()).enumerate() {
             let servo = a.servo();
-            out.command_rad = servo.limits().bias_rad + self.demand[i];
+            out.command_rad = servo.limits().bias_rad + self.demand.get(i);
             out.actual_rad = if now {
-                self.angles_now[i]
+                self.measurement.actuator_angles_rad[i]
             } else {
                 servo.angle_rad()
             };
@@ -738,15 +765,17 @@ fn copy_loop(o: &mut LoopSample, l: &LoopSample) {
     o.output = l.output;
 }
 
-/// Two observers fed with the same samples (metrics and a log).
-pub struct Tee<'a> {
+/// Two observers fed with the same samples (metrics and a log). Generic in both (default
+/// `dyn Observer`), so a concrete observer's `record` is inlined.
+pub struct Tee<'a, A: Observer + ?Sized = dyn Observer, B: Observer + ?Sized = dyn Observer> {
     /// First observer.
-    pub first: &'a mut dyn Observer,
+    pub first: &'a mut A,
     /// Second observer.
-    pub second: &'a mut dyn Observer,
+    pub second: &'a mut B,
 }
 
-impl Observer for Tee<'_> {
+impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
+    #[inline]
     fn record(&mut self, sample: &Sample) -> Result<(), ObserverError> {
         self.first.record(sample)?;
         self.second.record(sample)

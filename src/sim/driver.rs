@@ -330,9 +330,10 @@ pub struct Simulation {
     n_steps: u64,
     limit: f64,
     y: Vec<f64>,
-    point_bow: Option<usize>,
-    point_cg: Option<usize>,
-    point_stern: Option<usize>,
+    /// x \[m\] of the plant's `bow`, `cg` and `stern` points (None: no such point).
+    point_bow_x: Option<f64>,
+    point_cg_x: Option<f64>,
+    point_stern_x: Option<f64>,
 }
 
 impl Simulation {
@@ -382,8 +383,8 @@ impl Simulation {
         let scale = cfg.initial_state.iter().map(|v| v * v).sum::<f64>().sqrt() + bound;
         let limit = cfg.divergence_factor * scale.max(1.0);
         let n_steps = (cfg.duration_s / cfg.dt_s).round() as u64;
-        let find = |name: &str| plant.points.iter().position(|p| p.name == name);
-        let (point_bow, point_cg, point_stern) = (find("bow"), find("cg"), find("stern"));
+        let find = |name: &str| plant.points.iter().find(|p| p.name == name).map(|p| p.x_m);
+        let (point_bow_x, point_cg_x, point_stern_x) = (find("bow"), find("cg"), find("stern"));
         let y = vec![0.0; plant.n_outputs()];
         Ok(Self {
             plant,
@@ -392,9 +393,9 @@ impl Simulation {
             n_steps,
             limit,
             y,
-            point_bow,
-            point_cg,
-            point_stern,
+            point_bow_x,
+            point_cg_x,
+            point_stern_x,
         })
     }
 
@@ -414,15 +415,20 @@ impl Simulation {
     }
 
     /// The uncontrolled run (no external force).
-    pub fn run(&mut self, observer: &mut dyn Observer) -> Result<RunSummary, SimError> {
+    pub fn run<O: Observer + ?Sized>(&mut self, observer: &mut O) -> Result<RunSummary, SimError> {
         self.run_with(&mut NoForces, observer)
     }
 
     /// Run with a controller/actuator hook (see the module docs for the order of a step).
-    pub fn run_with(
+    ///
+    /// Generic in the hook and the observer, so that the loop is compiled for the concrete
+    /// types a caller passes (a [`crate::sim::ClosedLoop`] and a
+    /// [`crate::metrics::MetricsAccumulator`]: no virtual call per step, the hook and the
+    /// observer inlined into the loop); `&mut dyn LoopHook` and `&mut dyn Observer` work too.
+    pub fn run_with<H: LoopHook + ?Sized, O: Observer + ?Sized>(
         &mut self,
-        hook: &mut dyn LoopHook,
-        observer: &mut dyn Observer,
+        hook: &mut H,
+        observer: &mut O,
     ) -> Result<RunSummary, SimError> {
         let result = self.run_inner(hook, observer);
         let reason = result.as_ref().err().map(|e| e.to_string());
@@ -430,10 +436,10 @@ impl Simulation {
         result
     }
 
-    fn run_inner(
+    fn run_inner<H: LoopHook + ?Sized, O: Observer + ?Sized>(
         &mut self,
-        hook: &mut dyn LoopHook,
-        observer: &mut dyn Observer,
+        hook: &mut H,
+        observer: &mut O,
     ) -> Result<RunSummary, SimError> {
         let mut u = [0.0f64; 2];
         let mut sample = Sample::default();
@@ -449,6 +455,8 @@ impl Simulation {
         self.stepper.track_outputs(&tracked);
         // Steps until the next recorded one (a countdown: no division per step).
         let mut until_record = 0u64;
+        // Steps until the next pitch check (after steps 9, 19, 29, ...).
+        let mut until_pitch_check = 9u32;
         for k in 0..=self.n_steps {
             let record = every > 0 && until_record == 0;
             if every > 0 {
@@ -507,7 +515,10 @@ impl Simulation {
                     limit: self.limit,
                 });
             }
-            if k % 10 == 9 {
+            if until_pitch_check > 0 {
+                until_pitch_check -= 1;
+            } else {
+                until_pitch_check = 9;
                 let pitch = self.stepper.output(OUT_PITCH, &u);
                 if pitch.is_nan() || pitch.abs() > self.cfg.max_pitch_rad {
                     return Err(SimError::PitchBeyondModel {
@@ -535,13 +546,10 @@ impl Simulation {
         s.radiation_moment_nm = y[OUT_RAD_MOMENT];
     }
 
+    #[inline]
     fn fill_motion(&self, s: &mut Sample, k: u64, t: f64) {
         let y = &self.y;
-        let acc_at = |p: Option<usize>| {
-            p.map_or(0.0, |q| {
-                y[OUT_HEAVE_ACC] - self.plant.points[q].x_m * y[OUT_PITCH_ACC]
-            })
-        };
+        let acc_at = |x: Option<f64>| x.map_or(0.0, |x| y[OUT_HEAVE_ACC] - x * y[OUT_PITCH_ACC]);
         s.step = k;
         s.t_s = t;
         s.heave_m = y[OUT_HEAVE];
@@ -550,14 +558,14 @@ impl Simulation {
         s.pitch_rad = y[OUT_PITCH];
         s.pitch_rate_rad_s = y[OUT_PITCH_RATE];
         s.pitch_acc_rad_s2 = y[OUT_PITCH_ACC];
-        s.accel_bow_mps2 = acc_at(self.point_bow);
+        s.accel_bow_mps2 = acc_at(self.point_bow_x);
         // Without a `cg` point the origin (LCG) is used.
-        s.accel_cg_mps2 = if self.point_cg.is_some() {
-            acc_at(self.point_cg)
+        s.accel_cg_mps2 = if self.point_cg_x.is_some() {
+            acc_at(self.point_cg_x)
         } else {
             y[OUT_HEAVE_ACC]
         };
-        s.accel_stern_mps2 = acc_at(self.point_stern);
+        s.accel_stern_mps2 = acc_at(self.point_stern_x);
     }
 }
 

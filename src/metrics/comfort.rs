@@ -276,3 +276,30 @@ pub fn msi_from_spectrum(omega: &[f64], s_a: &[f64], g: f64) -> f64 {
     }
     msi_ohanlon_mccauley(gaussian_mean_abs(m0.sqrt()), (m2 / m0).sqrt(), g)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each lane of [`WfFilterLanes`] is bitwise a [`WfFilter`] on that lane's samples.
+    #[test]
+    fn lanes_are_bitwise_single_filters() {
+        for dt in [0.005, 0.01, 0.02] {
+            let mut lanes = WfFilterLanes::<4>::new(dt);
+            let mut single: Vec<WfFilter> = (0..4).map(|_| WfFilter::new(dt)).collect();
+            let mut rng = crate::rng::Rng::new(5);
+            for _ in 0..5000 {
+                let a = [
+                    rng.normal(),
+                    3.0 * rng.normal(),
+                    rng.uniform_in(-1.0, 1.0),
+                    0.0,
+                ];
+                let got = lanes.step(a);
+                for ((f, &x), &g) in single.iter_mut().zip(&a).zip(&got) {
+                    assert_eq!(f.step(x).to_bits(), g.to_bits());
+                }
+            }
+        }
+    }
+}

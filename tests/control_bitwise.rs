@@ -66,12 +66,7 @@ fn pid_derivative_is_bitwise_the_formula() {
         (-0.3, 0.0),
         (0.7, 0.01),
     ] {
-        let mut pid = Pid::new(
-            "p",
-            vec![spec(Signal::Heave, 0.0, 0.0, kd, tf, 0)],
-            1,
-        )
-        .unwrap();
+        let mut pid = Pid::new("p", vec![spec(Signal::Heave, 0.0, 0.0, kd, tf, 0)], 1).unwrap();
         let mut reference = RefDerivative {
             tf,
             kd,

@@ -212,9 +212,7 @@ impl<const LANES: usize> WfFilterLanes<LANES> {
     pub(crate) fn new(dt: f64) -> Self {
         let f = WfFilter::new(dt);
         Self {
-            coef: f
-                .stages
-                .map(|q| [q.b[0], q.b[1], q.b[2], q.a[0], q.a[1]]),
+            coef: f.stages.map(|q| [q.b[0], q.b[1], q.b[2], q.a[0], q.a[1]]),
             s1: [[0.0; LANES]; 4],
             s2: [[0.0; LANES]; 4],
         }

@@ -124,8 +124,8 @@ impl AccelChannels {
                 self.sum_aw_sq[l] += aw[l] * aw[l];
                 let up = has_prev && self.prev[l] < 0.0 && a[l] >= 0.0;
                 self.up_crossings[l] += u64::from(up);
-                self.prev[l] = a[l];
             }
+            self.prev = a;
             self.has_prev = true;
         }
     }
@@ -168,14 +168,19 @@ impl ActuatorChannel {
     }
 
     #[inline]
-    fn add(&mut self, command_rad: f64, actual_rad: f64, at_angle_limit: bool, at_rate_limit: bool) {
+    fn add(
+        &mut self,
+        command_rad: f64,
+        actual_rad: f64,
+        at_angle_limit: bool,
+        at_rate_limit: bool,
+    ) {
         self.at_angle += u64::from(at_angle_limit);
         self.entries += u64::from(at_angle_limit && !self.was_at_angle);
         self.was_at_angle = at_angle_limit;
         self.at_rate += u64::from(at_rate_limit);
         self.peak_cmd = self.peak_cmd.max(command_rad.abs());
-        let excess =
-            (command_rad - self.max_rad).max(0.0) + (self.min_rad - command_rad).max(0.0);
+        let excess = (command_rad - self.max_rad).max(0.0) + (self.min_rad - command_rad).max(0.0);
         self.sum_excess_sq += excess * excess;
         let dev = actual_rad - self.bias_rad;
         self.sum_dev_sq += dev * dev;

@@ -495,7 +495,11 @@ impl LoopHook for ClosedLoop {
         let y = &mut self.measurement;
         y.t_s = t_s;
         let reads = self.controller.reads_measurement_at(t_s);
-        let set = if reads { self.measured } else { SignalSet::NONE };
+        let set = if reads {
+            self.measured
+        } else {
+            SignalSet::NONE
+        };
         let get = |s: SignalSet, out: usize| if set.contains(s) { m.output(out) } else { 0.0 };
         y.heave_m = get(SignalSet::HEAVE, OUT_HEAVE);
         y.heave_vel_mps = get(SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL);
@@ -503,8 +507,7 @@ impl LoopHook for ClosedLoop {
         y.pitch_rad = get(SignalSet::PITCH, OUT_PITCH);
         y.pitch_rate_rad_s = get(SignalSet::PITCH_RATE, OUT_PITCH_RATE);
         y.pitch_acc_rad_s2 = get(SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC);
-        self.actuators
-            .angles_into(&mut y.actuator_angles_rad[..n]);
+        self.actuators.angles_into(&mut y.actuator_angles_rad[..n]);
         self.controller
             .update_into(t_s, self.dt_s, y, &mut self.demand);
         let inflow = match self.induced {

@@ -303,6 +303,13 @@ impl Stepper for Integrator {
             Integrator::Rk4(s) => s.divergence_norm(),
         }
     }
+    #[inline]
+    fn diverged(&self, limit: f64) -> bool {
+        match self {
+            Integrator::Exact(s) => s.diverged(limit),
+            Integrator::Rk4(s) => s.diverged(limit),
+        }
+    }
     fn track_outputs(&mut self, outputs: &[usize]) {
         match self {
             Integrator::Exact(s) => s.track_outputs(outputs),
@@ -504,8 +511,8 @@ impl Simulation {
                 break;
             }
             self.stepper.step(&u);
-            let nrm = self.stepper.divergence_norm();
-            if nrm.is_nan() || nrm > self.limit {
+            if self.stepper.diverged(self.limit) {
+                let nrm = self.stepper.divergence_norm();
                 let mut x = vec![0.0; self.plant.n_states()];
                 self.stepper.state(&mut x);
                 let full = x.iter().map(|v| v * v).sum::<f64>().sqrt();

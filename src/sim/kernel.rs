@@ -1424,7 +1424,7 @@ fn modal_step_level(
     let np = z.len();
     let m = cx.len();
     assert!(
-        np % MODAL_LANES == 0 && coef.len() >= 4 * np && c.len() >= m * np && m <= 8,
+        np.is_multiple_of(MODAL_LANES) && coef.len() >= 4 * np && c.len() >= m * np && m <= 8,
         "modal_step: z not padded to 4, coefficients or {m} tracked rows shorter than the layout"
     );
     #[cfg(target_arch = "x86_64")]
@@ -1481,7 +1481,7 @@ pub(crate) fn modal_step_on(
 #[inline]
 fn modal_dot_level(level: u8, c: &[f64], z: &[f64]) -> f64 {
     assert!(
-        c.len() == z.len() && z.len() % MODAL_LANES == 0,
+        c.len() == z.len() && z.len().is_multiple_of(MODAL_LANES),
         "modal_dot: lengths {} and {} (equal multiples of 4 expected)",
         c.len(),
         z.len()

@@ -162,7 +162,8 @@ fn bench_closed_loop(c: &mut Criterion) {
 /// not timed); each iteration
 /// builds the `Simulation` (stepper: matrix exponential, wave-bank solves) and runs it. Both
 /// plant choices; `<plant>/loop_only` builds the `Simulation` outside the timed part (the
-/// 120,000 steps alone).
+/// 120,000 steps alone); `<plant>/no_observer` runs it with nothing observed (no samples,
+/// no metrics: the simulation alone).
 fn bench_issue3(c: &mut Criterion) {
     use ridecontrol::metrics::{MetricsAccumulator, MetricsConfig};
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
@@ -263,6 +264,22 @@ fn bench_issue3(c: &mut Criterion) {
                 }
                 total
             })
+        });
+        // The same loop with nothing observed (record_every 0: no samples, no metrics), as
+        // the `closed_loop` group's `null`: the simulation alone, logging off.
+        let mut quiet = prepared.sim.clone();
+        quiet.record_every = 0;
+        group.bench_function(format!("{id}/no_observer"), |b| {
+            b.iter_batched(
+                hook,
+                |mut hook| {
+                    let mut sim =
+                        Simulation::new(prepared.plant.clone(), &prepared.waves, quiet.clone())
+                            .expect("sim");
+                    sim.run_with(&mut hook, &mut NullObserver).expect("run")
+                },
+                BatchSize::LargeInput,
+            )
         });
     }
     group.finish();

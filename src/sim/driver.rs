@@ -142,7 +142,7 @@ pub struct Measure<'a> {
 impl Measure<'_> {
     /// Output `index` (see `Plant::output_names` and the `model::OUT_*` constants) with the
     /// previous step's external force in the feed-through (accelerations).
-    #[inline]
+    #[inline(always)]
     pub fn output(&self, index: usize) -> f64 {
         self.stepper.output(index, &self.u_prev)
     }
@@ -277,7 +277,7 @@ impl Stepper for Integrator {
             Integrator::Rk4(s) => s.outputs(u, y),
         }
     }
-    #[inline]
+    #[inline(always)]
     fn output(&self, index: usize, u: &[f64]) -> f64 {
         match self {
             Integrator::Exact(s) => s.output(index, u),

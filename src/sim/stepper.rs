@@ -574,6 +574,7 @@ impl Bank {
 
     /// Tracked channel `t` at the current step.
     #[inline]
+    #[inline(always)]
     fn tracked_value(&self, t: usize) -> f64 {
         self.tracked[self.cur * self.m + t]
     }
@@ -1252,7 +1253,7 @@ impl Stepper for ExactStepper {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn output(&self, j: usize, u: &[f64]) -> f64 {
         // The tracked case is a few flops and is inlined into the loop; the untracked one
         // (two dot products) is not.

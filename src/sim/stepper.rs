@@ -573,7 +573,6 @@ impl Bank {
     }
 
     /// Tracked channel `t` at the current step.
-    #[inline]
     #[inline(always)]
     fn tracked_value(&self, t: usize) -> f64 {
         self.tracked[self.cur * self.m + t]

@@ -13,6 +13,8 @@
 //! one-step run (the per-design set-up: plant terms, matrix exponential, wave-bank solves,
 //! controller).
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use ridecontrol::design::synthetic::model_wpc_database;
 use ridecontrol::design::{analyse, FreezeFrequency};
@@ -84,22 +86,13 @@ fn bench(c: &mut Criterion) {
 
 fn bench_time_domain(c: &mut Criterion) {
     use ridecontrol::design::TimeDomainEvaluator;
-    use ridecontrol::scenario::{Scenario, ScenarioFile};
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
     let load = |name: &str, duration: Option<f64>| {
-        let mut file: ScenarioFile =
-            serde_json::from_str(&std::fs::read_to_string(dir.join(name)).expect("scenario"))
-                .expect("scenario json");
-        if let (Some(d), Some(s)) = (duration, file.simulation.as_mut()) {
-            s.duration_s = d;
-            s.ramp_s = 0.0;
-        }
-        let hull: ridecontrol::hull::HullFile = serde_json::from_str(
-            &std::fs::read_to_string(dir.join(file.hull_file().expect("hull"))).expect("hull"),
-        )
-        .expect("hull json");
-        let scenario = Scenario::new(&file, Some(&hull)).expect("scenario");
-        (file, scenario)
+        common::bundled_scenario(name, |file| {
+            if let (Some(d), Some(s)) = (duration, file.simulation.as_mut()) {
+                s.duration_s = d;
+                s.ramp_s = 0.0;
+            }
+        })
     };
     let (file, scenario) = load("paper_case_irregular.json", None);
     let db = ridecontrol::hydro::database(&scenario).expect("database");

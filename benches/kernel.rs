@@ -6,6 +6,8 @@
 //! `re_dot`, and the plant update `x ← Φ x + Γ u` of a 14-state plant, at the level chosen
 //! at run time (`dispatch/…`). Run: `cargo bench --bench kernel`.
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use ridecontrol::rng::Rng;
 use std::hint::black_box;
@@ -59,6 +61,17 @@ fn packed(d: &Data) -> (kernel::AlignedVec, kernel::AlignedVec) {
     (kernel::pack(&re).into(), kernel::pack(&im).into())
 }
 
+/// The phasor slots of a `steps`-step time block with `d`'s phasors in the last slot (where
+/// `advance_block` expects the current step).
+fn block_slots(d: &Data, steps: usize) -> (kernel::AlignedVec, kernel::AlignedVec) {
+    let ncp = d.pr.len();
+    let mut sr = kernel::AlignedVec::zeros(steps * ncp);
+    let mut si = kernel::AlignedVec::zeros(steps * ncp);
+    sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
+    si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
+    (sr, si)
+}
+
 /// The kernels through their run-time dispatch (the API the stepper calls).
 fn bench_dispatch(c: &mut Criterion) {
     let mut g = c.benchmark_group("dispatch");
@@ -79,10 +92,7 @@ fn bench_dispatch(c: &mut Criterion) {
         let d = data(COMPONENTS, m, 7);
         let (kre, kim) = packed(&d);
         let ncp = d.pr.len();
-        let mut sr = kernel::AlignedVec::zeros(steps * ncp);
-        let mut si = kernel::AlignedVec::zeros(steps * ncp);
-        sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
-        si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
+        let (mut sr, mut si) = block_slots(&d, steps);
         let mut out = vec![0.0; steps * m];
         g.bench_function(format!("advance_block_200_m{m}_{steps}_steps"), |b| {
             b.iter(|| {
@@ -140,10 +150,7 @@ fn bench_isa(c: &mut Criterion) {
             let d = data(COMPONENTS, m, 7);
             let (kre, kim) = packed(&d);
             let ncp = d.pr.len();
-            let mut sr = kernel::AlignedVec::zeros(steps * ncp);
-            let mut si = kernel::AlignedVec::zeros(steps * ncp);
-            sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
-            si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
+            let (mut sr, mut si) = block_slots(&d, steps);
             let mut out = vec![0.0; steps * m];
             g.bench_function(
                 format!("{isa:?}/advance_block_200_m{m}_{steps}_steps"),
@@ -289,18 +296,8 @@ fn bench_plant_step(c: &mut Criterion) {
 /// the fit are built once, untimed.
 fn bench_setup(c: &mut Criterion) {
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
-    use ridecontrol::scenario::{Scenario, ScenarioFile};
     use ridecontrol::sim::{ExactStepper, Simulation};
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let file: ScenarioFile = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("wpc_sea_state5_rcs.json")).expect("scenario"),
-    )
-    .expect("scenario json");
-    let hull: ridecontrol::hull::HullFile = serde_json::from_str(
-        &std::fs::read_to_string(dir.join(file.hull_file().expect("hull file"))).expect("hull"),
-    )
-    .expect("hull json");
-    let scenario = Scenario::new(&file, Some(&hull)).expect("scenario valid");
+    let (file, scenario) = common::bundled_scenario("wpc_sea_state5_rcs.json", |_| {});
     let db = ridecontrol::hydro::database(&scenario).expect("database");
     let mut run = RunSettings::new(&file, &scenario).expect("run settings");
     run.plant = PlantChoice::FluidMemory;

@@ -7,6 +7,8 @@
 //! steps and checks divergence only) and `record_every = 1` (a full `Sample` with every output
 //! evaluated each step, handed to the NullObserver).
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use ridecontrol::model::synthetic::SyntheticHull;
 use ridecontrol::model::{
@@ -167,17 +169,7 @@ fn bench_closed_loop(c: &mut Criterion) {
 fn bench_issue3(c: &mut Criterion) {
     use ridecontrol::metrics::{MetricsAccumulator, MetricsConfig};
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
-    use ridecontrol::scenario::{Scenario, ScenarioFile};
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let file: ScenarioFile = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("wpc_sea_state5_rcs.json")).expect("scenario"),
-    )
-    .expect("scenario json");
-    let hull: ridecontrol::hull::HullFile = serde_json::from_str(
-        &std::fs::read_to_string(dir.join(file.hull_file().expect("hull file"))).expect("hull"),
-    )
-    .expect("hull json");
-    let scenario = Scenario::new(&file, Some(&hull)).expect("scenario valid");
+    let (file, scenario) = common::bundled_scenario("wpc_sea_state5_rcs.json", |_| {});
     let db = ridecontrol::hydro::database(&scenario).expect("database");
     let mut group = c.benchmark_group("issue3_paper_irregular_1200s");
     group.sample_size(10);

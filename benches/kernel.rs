@@ -1,8 +1,8 @@
 //! Criterion micro-benchmarks of the wave-bank kernels (`src/sim/kernel.rs`, compiled into
-//! this bench from its source file, since the module is private to the crate): one call of
-//! `advance_eval` on 200 components with M = 1, 2, 4, 6, 8 tracked channels, one time block
-//! of `advance_block` (`block_steps(M)` steps: divide by them for the time per step),
-//! `rotate` alone,
+//! this bench from its source file, since the module is private to the crate): one time
+//! block of `recur_block` (16 steps: divide by 16 for the time per step) on 200 components
+//! with M = 1, 2, 3, 4, 6, 8 tracked channels, the anchor update of a block
+//! (`block_anchor_200`), `recur_eval` of one channel at offsets 0, 8 and 15, `rotate` alone,
 //! `re_dot`, and the plant update `x ← Φ x + Γ u` of a 14-state plant, at the level chosen
 //! at run time (`dispatch/…`). Run: `cargo bench --bench kernel`.
 
@@ -25,8 +25,17 @@ struct Data {
     pi: kernel::AlignedVec,
     rr: kernel::AlignedVec,
     ri: kernel::AlignedVec,
+    qr: kernel::AlignedVec,
+    qi: kernel::AlignedVec,
+    tc: kernel::AlignedVec,
     ch_re: Vec<kernel::AlignedVec>,
     ch_im: Vec<kernel::AlignedVec>,
+}
+
+impl Data {
+    fn anchors(&self) -> [&[f64]; 4] {
+        [&self.pr, &self.pi, &self.qr, &self.qi]
+    }
 }
 
 fn data(n: usize, m: usize, seed: u64) -> Data {
@@ -37,6 +46,9 @@ fn data(n: usize, m: usize, seed: u64) -> Data {
         pi: kernel::AlignedVec::zeros(np),
         rr: kernel::AlignedVec::zeros(np),
         ri: kernel::AlignedVec::zeros(np),
+        qr: kernel::AlignedVec::zeros(np),
+        qi: kernel::AlignedVec::zeros(np),
+        tc: kernel::AlignedVec::zeros(np),
         ch_re: vec![kernel::AlignedVec::zeros(np); m],
         ch_im: vec![kernel::AlignedVec::zeros(np); m],
     };
@@ -47,6 +59,8 @@ fn data(n: usize, m: usize, seed: u64) -> Data {
         );
         (d.pr[i], d.pi[i]) = (a.cos(), a.sin());
         (d.rr[i], d.ri[i]) = (w.cos(), w.sin());
+        (d.qr[i], d.qi[i]) = ((a + w).cos(), (a + w).sin());
+        d.tc[i] = 2.0 * w.cos();
         for c in 0..m {
             d.ch_re[c][i] = rng.normal();
             d.ch_im[c][i] = rng.normal();
@@ -61,45 +75,44 @@ fn packed(d: &Data) -> (kernel::AlignedVec, kernel::AlignedVec) {
     (kernel::pack(&re).into(), kernel::pack(&im).into())
 }
 
-/// The phasor slots of a `steps`-step time block with `d`'s phasors in the last slot (where
-/// `advance_block` expects the current step).
-fn block_slots(d: &Data, steps: usize) -> (kernel::AlignedVec, kernel::AlignedVec) {
-    let ncp = d.pr.len();
-    let mut sr = kernel::AlignedVec::zeros(steps * ncp);
-    let mut si = kernel::AlignedVec::zeros(steps * ncp);
-    sr[(steps - 1) * ncp..].copy_from_slice(&d.pr);
-    si[(steps - 1) * ncp..].copy_from_slice(&d.pi);
-    (sr, si)
-}
-
 /// The kernels through their run-time dispatch (the API the stepper calls).
 fn bench_dispatch(c: &mut Criterion) {
     let mut g = c.benchmark_group("dispatch");
-    for m in [1usize, 2, 4, 6, 8] {
-        let mut d = data(COMPONENTS, m, 7);
+    // One time block of 16 steps: time per step = time / 16.
+    for m in [1usize, 2, 3, 4, 6, 8] {
+        let d = data(COMPONENTS, m, 7);
         let (kre, kim) = packed(&d);
-        let mut out = vec![0.0; m];
-        g.bench_function(format!("advance_eval_200_m{m}"), |b| {
+        let mut out = vec![0.0; kernel::BLOCK * m];
+        g.bench_function(format!("recur_block_200_m{m}"), |b| {
             b.iter(|| {
-                kernel::advance_eval(&mut d.pr, &mut d.pi, &d.rr, &d.ri, &kre, &kim, &mut out);
+                kernel::recur_block(d.pr.len(), d.anchors(), &d.tc, &kre, &kim, &mut out);
                 black_box(&out);
             })
         });
     }
-    // One time block of `block_steps(m)` steps (the bank's): time per step = time / steps.
-    for m in [0usize, 1, 2, 3, 4, 6, 8] {
-        let steps = kernel::block_steps(m);
-        let d = data(COMPONENTS, m, 7);
-        let (kre, kim) = packed(&d);
-        let ncp = d.pr.len();
-        let (mut sr, mut si) = block_slots(&d, steps);
-        let mut out = vec![0.0; steps * m];
-        g.bench_function(format!("advance_block_200_m{m}_{steps}_steps"), |b| {
+    // What the bank does at every block start besides `recur_block`: p ← p e^{iω16h},
+    // q ← p e^{iωh}.
+    let mut d = data(COMPONENTS, 1, 8);
+    g.bench_function("block_anchor_200", |b| {
+        b.iter(|| {
+            kernel::rotate(&mut d.pr, &mut d.pi, &d.rr, &d.ri);
+            d.qr.copy_from_slice(&d.pr);
+            d.qi.copy_from_slice(&d.pi);
+            kernel::rotate(&mut d.qr, &mut d.qi, &d.rr, &d.ri);
+            black_box(&d.qr);
+        })
+    });
+    let d = data(COMPONENTS, 1, 8);
+    for k in [0usize, 8, 15] {
+        g.bench_function(format!("recur_eval_200_k{k}"), |b| {
             b.iter(|| {
-                kernel::advance_block(
-                    steps, ncp, &mut sr, &mut si, &d.rr, &d.ri, &kre, &kim, &mut out,
-                );
-                black_box(&out);
+                black_box(kernel::recur_eval(
+                    black_box(&d.ch_re[0]),
+                    &d.ch_im[0],
+                    d.anchors(),
+                    &d.tc,
+                    k,
+                ))
             })
         });
     }
@@ -133,37 +146,37 @@ fn bench_isa(c: &mut Criterion) {
             continue;
         }
         for m in [1usize, 2, 4, 6, 8] {
-            let mut d = data(COMPONENTS, m, 7);
+            let d = data(COMPONENTS, m, 7);
             let (kre, kim) = packed(&d);
-            let mut out = vec![0.0; m];
-            g.bench_function(format!("{isa:?}/advance_eval_200_m{m}"), |b| {
+            let mut out = vec![0.0; kernel::BLOCK * m];
+            g.bench_function(format!("{isa:?}/recur_block_200_m{m}"), |b| {
                 b.iter(|| {
-                    kernel::advance_eval_on(
-                        isa, &mut d.pr, &mut d.pi, &d.rr, &d.ri, &kre, &kim, &mut out,
+                    kernel::recur_block_on(
+                        isa,
+                        d.pr.len(),
+                        d.anchors(),
+                        &d.tc,
+                        &kre,
+                        &kim,
+                        &mut out,
                     );
                     black_box(&out);
                 })
             });
         }
-        for m in [1usize, 2, 4, 6, 8] {
-            let steps = kernel::block_steps(m);
-            let d = data(COMPONENTS, m, 7);
-            let (kre, kim) = packed(&d);
-            let ncp = d.pr.len();
-            let (mut sr, mut si) = block_slots(&d, steps);
-            let mut out = vec![0.0; steps * m];
-            g.bench_function(
-                format!("{isa:?}/advance_block_200_m{m}_{steps}_steps"),
-                |b| {
-                    b.iter(|| {
-                        kernel::advance_block_on(
-                            isa, steps, ncp, &mut sr, &mut si, &d.rr, &d.ri, &kre, &kim, &mut out,
-                        );
-                        black_box(&out);
-                    })
-                },
-            );
-        }
+        let d = data(COMPONENTS, 1, 8);
+        g.bench_function(format!("{isa:?}/recur_eval_200_k8"), |b| {
+            b.iter(|| {
+                black_box(kernel::recur_eval_on(
+                    isa,
+                    black_box(&d.ch_re[0]),
+                    &d.ch_im[0],
+                    d.anchors(),
+                    &d.tc,
+                    8,
+                ))
+            })
+        });
         let mut d = data(COMPONENTS, 1, 8);
         g.bench_function(format!("{isa:?}/rotate_200"), |b| {
             b.iter(|| {

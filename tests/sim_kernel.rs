@@ -1,10 +1,10 @@
 //! Bitwise equality of every implementation of the wave-bank and plant-update kernels
 //! (`src/sim/kernel.rs`, compiled into this test from its source file since the module is
 //! private to the crate): baseline, AVX2 and AVX-512 give the same bits on random inputs, for
-//! every channel count M = 0..=9 and component counts that are and are not multiples of 8;
-//! the fused kernel equals rotate-then-dot, and the time-blocked kernel equals that step by
-//! step; the plant update equals the column-AXPY loop it
-//! replaced; known answers against plain sums.
+//! every channel count M = 0..=8 and component counts that are and are not multiples of 8;
+//! the time-block recurrence equals its on-demand evaluation and the documented formula
+//! written out, and follows the exact sinusoids within its rounding bound; the plant update
+//! equals the column-AXPY loop it replaced; known answers against plain sums.
 
 #[allow(dead_code)]
 #[path = "../src/sim/kernel.rs"]
@@ -72,131 +72,164 @@ fn isas() -> Vec<Isa> {
 
 const COUNTS: [usize; 9] = [1, 5, 8, 13, 16, 31, 200, 203, 600];
 
+/// Anchors `[p_re, p_im, q_re, q_im]` (q = p rotated one step by the baseline kernel) and
+/// `2 cos θ` of `n` components with step angles θ in [−0.3, 0.3], zero-padded.
+fn anchors(rng: &mut Rng, n: usize) -> ([Vec<f64>; 4], Vec<f64>) {
+    let [pr, pi, rr, ri] = phasors(rng, n);
+    let (mut qr, mut qi) = (pr.clone(), pi.clone());
+    kernel::rotate_on(Isa::Baseline, &mut qr, &mut qi, &rr, &ri);
+    let tc = rr.iter().map(|c| 2.0 * c).collect();
+    ([pr, pi, qr, qi], tc)
+}
+
+fn refs(a: &[Vec<f64>; 4]) -> [&[f64]; 4] {
+    [&a[0], &a[1], &a[2], &a[3]]
+}
+
+/// The documented recurrence, written out independently of the kernel: r_0 = fma(c_re,
+/// p_re, −(c_im p_im)), r_1 the same at q, r_k = fma(t, r_{k−1}, −r_{k−2}); lane i mod 8
+/// accumulates `acc + r` in component order; lanes combined ((0+1)+(2+3))+((4+5)+(6+7)).
+fn recurrence_reference(cr: &[f64], ci: &[f64], a: &[Vec<f64>; 4], tc: &[f64], k: usize) -> f64 {
+    let mut acc = [0.0f64; 8];
+    for i in 0..cr.len() {
+        let mut r0 = cr[i].mul_add(a[0][i], -(ci[i] * a[1][i]));
+        let mut r1 = cr[i].mul_add(a[2][i], -(ci[i] * a[3][i]));
+        for _ in 1..k {
+            (r0, r1) = (r1, tc[i].mul_add(r1, -r0));
+        }
+        acc[i % 8] += if k == 0 { r0 } else { r1 };
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]))
+}
+
+/// The time-block kernel on every ISA equals the written-out recurrence and the on-demand
+/// evaluation `recur_eval` (also on every ISA) at every step of the block, bit for bit, for
+/// every channel count 0..=8 and component counts 1..600 (padded or not).
 #[test]
-fn advance_eval_is_bitwise_equal_on_every_isa_and_equals_rotate_then_dot() {
+fn recur_block_equals_recur_eval_and_the_documented_recurrence_on_every_isa() {
     let isas = isas();
     let mut rng = Rng::new(31);
     for &n in &COUNTS {
-        for m in 0..=9usize {
-            let [pr, pi, rr, ri] = phasors(&mut rng, n);
-            let chans: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
-                .map(|_| (padded_values(&mut rng, n), padded_values(&mut rng, n)))
-                .collect();
-            // At most 8 channels are packed; m = 9 checks that a longer `out` gets 8 values.
-            let re: Vec<&[f64]> = chans.iter().take(8).map(|c| c.0.as_slice()).collect();
-            let im: Vec<&[f64]> = chans.iter().take(8).map(|c| c.1.as_slice()).collect();
-            let (kre, kim) = (kernel::pack(&re), kernel::pack(&im));
-            // Reference: baseline rotate, then baseline re_dot per channel (at most 8).
-            let (mut br, mut bi) = (pr.clone(), pi.clone());
-            kernel::rotate_on(Isa::Baseline, &mut br, &mut bi, &rr, &ri);
-            let want: Vec<f64> = chans
-                .iter()
-                .take(8)
-                .map(|c| kernel::re_dot_on(Isa::Baseline, &c.0, &c.1, &br, &bi))
-                .collect();
-            for &isa in &isas {
-                let (mut ar, mut ai) = (pr.clone(), pi.clone());
-                let mut out = vec![f64::NAN; m];
-                kernel::advance_eval_on(isa, &mut ar, &mut ai, &rr, &ri, &kre, &kim, &mut out);
-                assert_eq!(bits(&ar), bits(&br), "{isa:?} n {n} m {m}: re phasors");
-                assert_eq!(bits(&ai), bits(&bi), "{isa:?} n {n} m {m}: im phasors");
-                assert_eq!(bits(&out[..m.min(8)]), bits(&want), "{isa:?} n {n} m {m}");
-                if m > 8 {
-                    assert!(out[8].is_nan(), "only 8 channels are written");
-                }
-                for (c, w) in chans.iter().zip(&want) {
-                    let d = kernel::re_dot_on(isa, &c.0, &c.1, &br, &bi);
-                    assert_eq!(d.to_bits(), w.to_bits(), "{isa:?} re_dot n {n}");
-                }
-            }
-            // The dispatching entry points are one of the above.
-            let (mut dr, mut di) = (pr.clone(), pi.clone());
-            let mut out = vec![0.0; m];
-            kernel::advance_eval(&mut dr, &mut di, &rr, &ri, &kre, &kim, &mut out);
-            assert_eq!(bits(&out[..m.min(8)]), bits(&want));
-            assert_eq!(bits(&dr), bits(&br));
-        }
-    }
-}
-
-/// The time-blocked kernel equals the step-by-step reference (rotate, then `re_dot` per
-/// channel) for every slot count (the bank's `block_steps(m)` and the sub-block remainders
-/// around it), every channel count 0..=8 and component counts 8..600, on every ISA; two
-/// blocks in a row, the second starting from the last slot of the first.
-#[test]
-fn advance_block_equals_step_by_step_rotation_and_re_dot_on_every_isa() {
-    let isas = isas();
-    let mut rng = Rng::new(35);
-    for &n in &COUNTS {
         let ncp = kernel::padded(n);
         for m in 0..=8usize {
-            let [pr, pi, rr, ri] = phasors(&mut rng, n);
+            let (a, tc) = anchors(&mut rng, n);
             let chans: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
                 .map(|_| (padded_values(&mut rng, n), padded_values(&mut rng, n)))
                 .collect();
             let re: Vec<&[f64]> = chans.iter().map(|c| c.0.as_slice()).collect();
             let im: Vec<&[f64]> = chans.iter().map(|c| c.1.as_slice()).collect();
             let (kre, kim) = (kernel::pack(&re), kernel::pack(&im));
-            let mut slot_counts = vec![1usize, 2, 3, 5, 9];
-            slot_counts.push(kernel::block_steps(m));
-            for &steps in &slot_counts {
-                // Reference: 2 × steps single steps from (pr, pi).
-                let (mut br, mut bi) = (pr.clone(), pi.clone());
-                let mut want_p = Vec::new();
-                let mut want_v = Vec::new();
-                for _ in 0..2 * steps {
-                    kernel::rotate_on(Isa::Baseline, &mut br, &mut bi, &rr, &ri);
-                    want_p.push((bits(&br), bits(&bi)));
-                    want_v.push(
-                        chans
-                            .iter()
-                            .map(|c| kernel::re_dot_on(Isa::Baseline, &c.0, &c.1, &br, &bi))
-                            .collect::<Vec<f64>>(),
-                    );
-                }
-                for &isa in &isas {
-                    let mut sr = vec![f64::NAN; steps * ncp];
-                    let mut si = vec![f64::NAN; steps * ncp];
-                    sr[(steps - 1) * ncp..].copy_from_slice(&pr);
-                    si[(steps - 1) * ncp..].copy_from_slice(&pi);
-                    for blk in 0..2 {
-                        let mut out = vec![f64::NAN; steps * m];
-                        kernel::advance_block_on(
-                            isa, steps, ncp, &mut sr, &mut si, &rr, &ri, &kre, &kim, &mut out,
-                        );
-                        for j in 0..steps {
-                            let w = blk * steps + j;
-                            let what = format!("{isa:?} n {n} m {m} steps {steps} step {w}");
-                            let slot = j * ncp..(j + 1) * ncp;
-                            assert_eq!(bits(&sr[slot.clone()]), want_p[w].0, "{what}: re");
-                            assert_eq!(bits(&si[slot]), want_p[w].1, "{what}: im");
-                            assert_eq!(bits(&out[j * m..(j + 1) * m]), bits(&want_v[w]), "{what}");
-                        }
+            let want: Vec<f64> = (0..kernel::BLOCK)
+                .flat_map(|k| {
+                    chans
+                        .iter()
+                        .map(move |c| (k, c))
+                        .map(|(k, c)| recurrence_reference(&c.0, &c.1, &a, &tc, k))
+                        .collect::<Vec<f64>>()
+                })
+                .collect();
+            for &isa in &isas {
+                let mut out = vec![f64::NAN; kernel::BLOCK * m];
+                kernel::recur_block_on(isa, ncp, refs(&a), &tc, &kre, &kim, &mut out);
+                assert_eq!(bits(&out), bits(&want), "{isa:?} n {n} m {m}");
+                for (j, c) in chans.iter().enumerate() {
+                    for k in 0..kernel::BLOCK {
+                        let v = kernel::recur_eval_on(isa, &c.0, &c.1, refs(&a), &tc, k);
+                        assert_eq!(v.to_bits(), want[k * m + j].to_bits(), "{isa:?} eval k {k}");
                     }
                 }
             }
+            // The dispatching entry points are one of the above.
+            let mut out = vec![0.0; kernel::BLOCK * m];
+            kernel::recur_block(ncp, refs(&a), &tc, &kre, &kim, &mut out);
+            assert_eq!(bits(&out), bits(&want));
+            if let Some(c) = chans.first() {
+                let v = kernel::recur_eval(&c.0, &c.1, refs(&a), &tc, 7);
+                assert_eq!(v.to_bits(), want[7 * m].to_bits());
+            }
         }
     }
-    // The dispatching entry point is one of the above.
-    let [pr, pi, rr, ri] = phasors(&mut rng, 203);
-    let ch = padded_values(&mut rng, 203);
-    let (mut ar, mut ai) = (pr.clone(), pi.clone());
-    let (mut br, mut bi) = (pr.clone(), pi.clone());
-    let (mut x, mut y) = ([0.0; 1], [0.0; 1]);
-    kernel::advance_block(1, 208, &mut ar, &mut ai, &rr, &ri, &ch, &ch, &mut x);
-    kernel::advance_block_on(
-        Isa::Baseline,
-        1,
-        208,
-        &mut br,
-        &mut bi,
-        &rr,
-        &ri,
-        &ch,
-        &ch,
-        &mut y,
+}
+
+/// Known answer: the recurrence follows `Re Σ c_i e^{i(φ_i + kθ_i)}` (evaluated with `cos`,
+/// `sin` of the exact angle) within its rounding bound, for step angles θ from 10⁻⁵ to 3
+/// (the stepper refuses |θ| ≥ π) over two blocks, the second from anchors rotated by
+/// e^{i16θ} as the bank does. Bound per component (kernel::recur_block's docs): k²u|c| from
+/// the per-step roundings and k·u|c|/(2 sin θ) from 2 cos θ rounded, plus a few u for the
+/// anchors and the sum; the test also checks the bound is tight enough to mean something.
+#[test]
+fn recur_block_follows_the_sinusoids_within_its_rounding_bound() {
+    let u = f64::EPSILON / 2.0;
+    let mut rng = Rng::new(37);
+    let n = 200;
+    let ncp = kernel::padded(n);
+    let theta: Vec<f64> = (0..n)
+        .map(|i| 10f64.powf(-5.0 + 5.477 * i as f64 / (n - 1) as f64))
+        .collect();
+    let phi: Vec<f64> = (0..n).map(|_| rng.uniform_in(0.0, 6.3)).collect();
+    let mut cr = padded_values(&mut rng, n);
+    let mut ci = padded_values(&mut rng, n);
+    cr.iter_mut()
+        .chain(ci.iter_mut())
+        .for_each(|v| *v /= 1000.0);
+    let (kre, kim) = (kernel::pack(&[&cr]), kernel::pack(&[&ci]));
+    let mut a = [
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+    ];
+    let (mut rr, mut ri, mut br, mut bi, mut tc) = (
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+        vec![0.0; ncp],
+        vec![0.0; ncp],
     );
-    assert_eq!((bits(&ar), x[0].to_bits()), (bits(&br), y[0].to_bits()));
+    for i in 0..n {
+        (a[0][i], a[1][i]) = (phi[i].cos(), phi[i].sin());
+        (rr[i], ri[i]) = (theta[i].cos(), theta[i].sin());
+        (br[i], bi[i]) = ((16.0 * theta[i]).cos(), (16.0 * theta[i]).sin());
+        tc[i] = 2.0 * rr[i];
+    }
+    let (mut worst, mut widest) = (0.0f64, 0.0f64);
+    for blk in 0..2 {
+        let (mut qr, mut qi) = (a[0].clone(), a[1].clone());
+        kernel::rotate(&mut qr, &mut qi, &rr, &ri);
+        (a[2], a[3]) = (qr, qi);
+        let mut out = vec![0.0; kernel::BLOCK];
+        kernel::recur_block(ncp, refs(&a), &tc, &kre, &kim, &mut out);
+        for (k, v) in out.iter().enumerate() {
+            let step = (16 * blk + k) as f64;
+            let (mut exact, mut bound) = (0.0, 0.0);
+            for i in 0..n {
+                let c = cr[i].hypot(ci[i]);
+                let (s, co) = (phi[i] + step * theta[i]).sin_cos();
+                exact += cr[i] * co - ci[i] * s;
+                let kf = k as f64;
+                // anchors (a few u, and the anchor phasors' drift over `blk` block rotations)
+                bound += c * u * (8.0 + 4.0 * blk as f64 + kf * kf + kf / (2.0 * theta[i].sin()));
+            }
+            let err = (v - exact).abs();
+            assert!(
+                err <= bound,
+                "block {blk} step {k}: error {err:e} > bound {bound:e}"
+            );
+            worst = worst.max(err / bound);
+            widest = widest.max(bound);
+        }
+        let [p_re, p_im, ..] = &mut a;
+        kernel::rotate(p_re, p_im, &br, &bi);
+    }
+    let total: f64 = (0..n).map(|i| cr[i].hypot(ci[i])).sum();
+    eprintln!(
+        "recurrence error / bound: at most {worst:.3}; bound ≤ {widest:.2e}, Σ|c| = {total:.3e}"
+    );
+    // The bound is itself small: dominated by the θ = 10⁻⁵ components, ~10⁻¹¹ of Σ|c|.
+    assert!(
+        widest <= 1e-10 * total,
+        "bound {widest:e} vs Σ|c| {total:e}"
+    );
 }
 
 #[test]
@@ -405,12 +438,12 @@ fn four_state_plant(rng: &mut Rng) -> ridecontrol::model::Plant {
     }
 }
 
-/// The stepper's time blocks (`kernel::block_steps(m)` steps of phasors and tracked values
-/// per kernel call) against a stepper that tracks nothing (one slot, a rotation per step):
-/// every output, the state and the wave force bitwise equal at every step, while the tracked
-/// set changes mid-block (6, 2, 8 with a derived channel, none, 9 requested → 8 kept: block
-/// lengths 3, 4, 3, 4, 3), through a ramp switch that falls inside a block (37 steps), with
-/// a derived channel added mid-run, and 37 components (not a multiple of 8).
+/// The stepper's time blocks (16 steps of tracked values per kernel call) against a stepper
+/// that tracks nothing (every value evaluated on demand): every output, the state and the
+/// wave force bitwise equal at every step, while the tracked set changes mid-block (6, 2, 8
+/// with a derived channel, none, 9 requested → 8 kept, at steps 23, 61, 102, 131), through
+/// a ramp switch that falls inside a block (37 steps), with a derived channel added mid-run,
+/// and 37 components (not a multiple of 8).
 #[test]
 fn time_blocked_stepper_equals_the_per_step_one_bitwise() {
     use num_complex::Complex64;

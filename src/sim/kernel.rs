@@ -1,62 +1,57 @@
-//! The numerical kernels of the exact stepper: phasor rotation of the wave-component banks and
-//! the real parts of complex dot products `Re Σ_i c_i p_i`, alone or fused with the rotation
-//! for a packed set of tracked channels over a time block of steps, and the plant update
-//! `x ← Φ x + Γ u`.
+//! The numerical kernels of the exact stepper: the wave parts of tracked output channels
+//! over a time block of steps by the three-term recurrence of sampled sinusoids
+//! ([`recur_block`], and [`recur_eval`] for one channel on demand), phasor rotation, the real
+//! parts of complex dot products `Re Σ_i c_i p_i`, and the plant updates `x ← Φ x + Γ u`
+//! (dense) and `z ← e^{Λh} z + Γ_z u` (modal).
 //!
 //! ## Bitwise reproducibility
 //!
 //! Every bank kernel accumulates in the same fixed order: 8 lanes (component `i` goes to lane
-//! `i mod 8`), each lane `acc ← fma(c_re, p_re, acc)` then `acc ← fma(−c_im, p_im, acc)`, lanes
-//! combined as `((a0+a1)+(a2+a3)) + ((a4+a5)+(a6+a7))`. Component arrays are zero-padded to a
+//! `i mod 8`), each lane adds the terms of its components in increasing `i`, lanes combined
+//! as `((a0+a1)+(a2+a3)) + ((a4+a5)+(a6+a7))`. Component arrays are zero-padded to a
 //! multiple of 8 (padding: phasor 0, rotation 0, coefficient 0), so there is no tail. The
-//! phasor update is `p ← (fma(x, c, −y d), fma(x, d, y c))`. The plant update sums each row
-//! in column order without fusing, `o_i ← (γ_i0 u_0 + γ_i1 u_1)`, then `o_i ← o_i + φ_ij x_j`
-//! for j = 0, 1, … (the order of the column-AXPY loop it replaced, so the bits did not
-//! change). `f64::mul_add` is correctly rounded whether the CPU has an FMA unit or not, and
-//! `fmadd(a, b, c)`, `fmsub(a, b, c)` and `fnmadd(a, b, c) = −(a·b) + c` are the single-rounding
-//! `fma(a, b, c)`, `fma(a, b, −c)` and `fma(−a, b, c)`, so the result is the same bit pattern
-//! on every machine, for the fused and the stand-alone kernel alike (a channel evaluated on
-//! demand equals the tracked value).
+//! terms: `acc ← fma(c_re, p_re, acc)` then `acc ← fma(−c_im, p_im, acc)` for [`re_dot`];
+//! `acc ← acc + r_k` with the recurrence values `r_k` of [`recur_block`]. The phasor update
+//! is `p ← (fma(x, c, −y d), fma(x, d, y c))`. The plant update sums each row in column
+//! order without fusing, `o_i ← (γ_i0 u_0 + γ_i1 u_1)`, then `o_i ← o_i + φ_ij x_j` for
+//! j = 0, 1, … (the order of the column-AXPY loop it replaced, so the bits did not change).
+//! `f64::mul_add` is correctly rounded whether the CPU has an FMA unit or not, and
+//! `fmadd(a, b, c)`, `fmsub(a, b, c)` and `fnmadd(a, b, c) = −(a·b) + c` are the
+//! single-rounding `fma(a, b, c)`, `fma(a, b, −c)` and `fma(−a, b, c)`, so the result is the
+//! same bit pattern on every machine, for the block and the on-demand kernel alike (a channel
+//! evaluated on demand equals the tracked value).
 //!
 //! ## Time blocks
 //!
-//! The wave parts of the tracked channels depend on time only, so [`advance_block`] advances
-//! a bank by a block of K steps at once ([`block_steps`]: K = 4 for up to 4 tracked channels,
-//! 3 for 5-8): per block of 8 components it loads the rotation and the phasors once, rotates
-//! K times in registers (storing every step's phasors into a slot of its own, so an
-//! untracked evaluation at any step of the block sees that step's phasors), and accumulates
-//! the K × M channel values from the registers, each coefficient loaded once per block of
-//! steps instead of once per step. Each (step, channel) accumulator still sees the
-//! components in the fixed order above, and the rotations are the successive single-step
-//! ones, so the bits are those of K single steps. In the closed loop the coefficients of 6
-//! channels (19.2 KB for 200 components) and the rest of the loop do not fit the 32 KB L1
-//! together; a step then streamed the coefficients from L2, which blocking divides by K
-//! (issue-3 run, perf, shared machine: the bank kernel went from 36 % to 21 % of the
-//! iteration, about 2.2 × less time against the unchanged set-up code).
+//! The wave parts of the tracked channels depend on time only, so a bank computes those of
+//! a block of [`BLOCK`] = 16 steps at once. Within a block it does not rotate phasors: the
+//! real part `r_k = Re(c e^{i(φ + kθ)})` of each component and channel obeys
+//! `r_k = 2 cos θ · r_{k−1} − r_{k−2}`, one fused multiply-add per step, plus one add into
+//! the step's accumulator, from the two anchors r_0, r_1 (dot products with the block's
+//! first two phasors). Against the rotation and complex dot product of every step it
+//! replaced (two fused multiply-adds per channel and four operations of rotation per
+//! component and step, issue-3 run: 40 % of the closed loop), that is about half the
+//! arithmetic, and the adds go to the adder pipes, which the old kernel left idle. The
+//! anchors are rotated by e^{i16θ} once per block, so the recurrence's rounding never runs
+//! longer than 15 steps (bound in [`recur_block`]).
 //!
 //! ## Instruction sets
 //!
 //! Three implementations, chosen once at run time ([`Isa`]); the instruction set changes the
 //! speed, never the bits:
 //!
-//! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it, one step at
-//!   a time;
-//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves, sub-blocks
-//!   of S steps whose accumulators fit the 16 registers: both halves in one pass for
-//!   S M ≤ 4 (M = 0, 1: S = 4; M = 2: S = 2; M = 3, 4: S = 1), else the low and the high half
-//!   as two passes, one step at a time (M = 5-8; more steps spilled registers);
-//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes, the whole
-//!   block of K steps in one pass (K M ≤ 24 accumulators of the 32 registers; the
-//!   accumulation runs channel by channel over the K rotated phasors held in registers, so
-//!   each coefficient is loaded once). The rotation alone and the plant update keep the
-//!   AVX2 bodies in the dispatching functions (faster on Zen 4, where 512-bit operations
-//!   are split into two 256-bit halves); the plant update's AVX-512 body remains for
-//!   `plant_update_on`.
-//!
-//! On Zen 4 the two give the same FMA throughput (two 256-bit FMA pipes); AVX-512 wins by the
-//! 32 registers (a whole time block of 6 channels in registers, no second pass). Floor of
-//! the time-blocked kernel: (2M + 4) × 25 double-pumped FMA/multiply cycles per step for 200
-//! components, 400 cycles for M = 6.
+//! - baseline: portable Rust (`f64::mul_add`), whatever the compiler makes of it;
+//! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves (for the
+//!   block kernel two passes per channel, the 16 accumulators of a half in registers);
+//! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes; the block
+//!   kernel runs channel by channel with the 16 step accumulators in registers and two
+//!   blocks of 8 components per iteration (two independent recurrence chains: each step
+//!   waits for the previous one's 4-cycle fused multiply-add), and reduces the accumulators
+//!   by a transposition (8 accumulators into one register) instead of one by one. The
+//!   rotation alone, the on-demand evaluation and the plant update keep the AVX2 bodies in
+//!   the dispatching functions (the rotation and the plant update were faster so on Zen 4,
+//!   where 512-bit operations are split into two 256-bit halves); the plant update's AVX-512
+//!   body remains for `plant_update_on`.
 //!
 //! Explicit intrinsics because LLVM's own vectorisation of these loops for AVX-512 used
 //! gathers and scatters (3-5 × slower than AVX2). The `_mm512` intrinsics need rustc 1.89
@@ -271,90 +266,91 @@ fn rotate_base(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_scalar(pr, pi, rr, ri);
 }
 
-/// Rotate slot `src` of the phasors into slot `dst` (slot `s` at `s ncp`; `src == dst` in
-/// place), as [`rotate_scalar`] does.
-fn rotate_slot_base(
-    ph_re: &mut [f64],
-    ph_im: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
-    ncp: usize,
-    src: usize,
-    dst: usize,
-) {
-    for i in 0..ncp {
-        let (x, y) = (ph_re[src * ncp + i], ph_im[src * ncp + i]);
-        ph_re[dst * ncp + i] = x.mul_add(rr[i], -(y * ri[i]));
-        ph_im[dst * ncp + i] = x.mul_add(ri[i], y * rr[i]);
-    }
+/// The anchor value `Re(c p) = fma(c_re, p_re, −(c_im p_im))` of one component.
+#[inline(always)]
+fn anchor_scalar(cr: f64, ci: f64, pr: f64, pi: f64) -> f64 {
+    cr.mul_add(pr, -(ci * pi))
 }
 
-/// One step at a time: the rotation into the next slot with stores, then the loads-only
-/// accumulation of all channels at it.
+/// Channel `c` of the packed channels `kr`, `ki` (`m` of them) over a whole time block:
+/// `acc[k]` lane `l` gets `r_k` of every component `i ≡ l (mod 8)` in increasing `i`.
 #[allow(clippy::too_many_arguments)]
-fn advance_block_base(
-    steps: usize,
+fn recur_channel_base(
     ncp: usize,
     m: usize,
-    ph_re: &mut [f64],
-    ph_im: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
+    c: usize,
+    p: [&[f64]; 4],
+    tc: &[f64],
+    kr: &[f64],
+    ki: &[f64],
+) -> [[f64; LANES]; BLOCK] {
+    let [pr, pi, qr, qi] = p;
+    let mut acc = [[0.0f64; LANES]; BLOCK];
+    for b in 0..ncp / LANES {
+        let o = b * LANES;
+        let kk = (b * m + c) * LANES;
+        for l in 0..LANES {
+            let (cr, ci) = (kr[kk + l], ki[kk + l]);
+            let mut r0 = anchor_scalar(cr, ci, pr[o + l], pi[o + l]);
+            let mut r1 = anchor_scalar(cr, ci, qr[o + l], qi[o + l]);
+            acc[0][l] += r0;
+            acc[1][l] += r1;
+            let t = tc[o + l];
+            for a in acc.iter_mut().skip(2) {
+                let r2 = t.mul_add(r1, -r0);
+                a[l] += r2;
+                (r0, r1) = (r1, r2);
+            }
+        }
+    }
+    acc
+}
+
+#[allow(clippy::too_many_arguments)]
+fn recur_block_base(
+    ncp: usize,
+    m: usize,
+    p: [&[f64]; 4],
+    tc: &[f64],
     kr: &[f64],
     ki: &[f64],
     out: &mut [f64],
 ) {
-    for j in 0..steps {
-        let src = if j == 0 { steps - 1 } else { j - 1 };
-        rotate_slot_base(ph_re, ph_im, rr, ri, ncp, src, j);
-        let (pr, pi) = (
-            &ph_re[j * ncp..(j + 1) * ncp],
-            &ph_im[j * ncp..(j + 1) * ncp],
-        );
-        let o = &mut out[j * m..(j + 1) * m];
-        match m {
-            0 => {}
-            1 => accumulate_base::<1>(pr, pi, kr, ki, o),
-            2 => accumulate_base::<2>(pr, pi, kr, ki, o),
-            3 => accumulate_base::<3>(pr, pi, kr, ki, o),
-            4 => accumulate_base::<4>(pr, pi, kr, ki, o),
-            5 => accumulate_base::<5>(pr, pi, kr, ki, o),
-            6 => accumulate_base::<6>(pr, pi, kr, ki, o),
-            7 => accumulate_base::<7>(pr, pi, kr, ki, o),
-            _ => accumulate_base::<8>(pr, pi, kr, ki, o),
+    for c in 0..m {
+        let acc = recur_channel_base(ncp, m, c, p, tc, kr, ki);
+        for (k, a) in acc.iter().enumerate() {
+            out[k * m + c] = combine(a);
         }
     }
 }
 
-fn accumulate_base<const M: usize>(
-    pr: &[f64],
-    pi: &[f64],
-    packed_re: &[f64],
-    packed_im: &[f64],
-    out: &mut [f64],
-) {
-    let mut acc = [[0.0f64; LANES]; M];
-    for (((nr, ni), kr), ki) in pr
-        .chunks_exact(LANES)
-        .zip(pi.chunks_exact(LANES))
-        .zip(packed_re.chunks_exact(M * LANES))
-        .zip(packed_im.chunks_exact(M * LANES))
-    {
-        for ch in 0..M {
-            let (cr, ci) = (
-                &kr[ch * LANES..(ch + 1) * LANES],
-                &ki[ch * LANES..(ch + 1) * LANES],
-            );
-            let a = &mut acc[ch];
-            for l in 0..LANES {
-                a[l] = cr[l].mul_add(nr[l], a[l]);
-                a[l] = (-ci[l]).mul_add(ni[l], a[l]);
-            }
+fn recur_eval_base(cr: &[f64], ci: &[f64], p: [&[f64]; 4], tc: &[f64], k: usize) -> f64 {
+    let [pr, pi, qr, qi] = p;
+    let mut acc = [0.0f64; LANES];
+    for b in 0..cr.len() / LANES {
+        let o = b * LANES;
+        for (l, a) in acc.iter_mut().enumerate() {
+            let i = o + l;
+            *a += recur_scalar(cr[i], ci[i], pr[i], pi[i], qr[i], qi[i], tc[i], k);
         }
     }
-    for (o, a) in out.iter_mut().zip(&acc) {
-        *o = combine(a);
+    combine(&acc)
+}
+
+/// `r_k` of one component (the recurrence of [`recur_block`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn recur_scalar(cr: f64, ci: f64, pr: f64, pi: f64, qr: f64, qi: f64, t: f64, k: usize) -> f64 {
+    let mut r0 = anchor_scalar(cr, ci, pr, pi);
+    if k == 0 {
+        return r0;
     }
+    let mut r1 = anchor_scalar(cr, ci, qr, qi);
+    for _ in 1..k {
+        let r2 = t.mul_add(r1, -r0);
+        (r0, r1) = (r1, r2);
+    }
+    r1
 }
 
 fn plant_update_base(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], out: &mut [f64]) {
@@ -391,16 +387,6 @@ mod avx512 {
         _mm512_cvtsd_f64(v)
     }
 
-    /// One rotated block: (x c − y d, x d + y c) with the fixed roundings.
-    #[inline]
-    #[target_feature(enable = "avx512f")]
-    fn rot(x: __m512d, y: __m512d, c: __m512d, d: __m512d) -> (__m512d, __m512d) {
-        (
-            _mm512_fmsub_pd(x, c, _mm512_mul_pd(y, d)),
-            _mm512_fmadd_pd(x, d, _mm512_mul_pd(y, c)),
-        )
-    }
-
     #[target_feature(enable = "avx512f")]
     pub(super) fn re_dot(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
         let blocks = cr.len().min(ci.len()).min(pr.len()).min(pi.len()) / LANES;
@@ -418,131 +404,99 @@ mod avx512 {
         reduce(acc)
     }
 
-    /// `S` steps of the time-blocked kernel for `M` channels: per block of 8 components,
-    /// rotate the phasors of slot `src` `S` times in registers, storing step `j` into slot
-    /// `dst + j`, and accumulate every channel of every step from the registers (`S × M`
-    /// accumulators), so the coefficients are read once per `S` steps. The values of step
-    /// `j` go to `out[(dst + j) M ..]`.
-    ///
-    /// The caller guarantees: `ncp` a multiple of 8, the slots `src` and `dst .. dst + S`
-    /// within `ph_re`, `ph_im` (slot `s` at `s ncp`), `rr`, `ri` ≥ `ncp`, `kr`, `ki` ≥
-    /// `M ncp` and `out` ≥ `(dst + S) M` values.
+    /// Eight accumulators → one register whose lane `k` is `((a_k0+a_k1)+(a_k2+a_k3)) +
+    /// ((a_k4+a_k5)+(a_k6+a_k7))` of accumulator `k`: a transposing reduction (neighbour
+    /// lanes of two accumulators, then 128-bit lanes of two pairs, then of two quads), so
+    /// each sum pairs exactly the terms of [`combine`].
     #[inline]
+    #[target_feature(enable = "avx512f")]
+    fn reduce8(a: &[__m512d]) -> __m512d {
+        let pair = |x: __m512d, y: __m512d| {
+            _mm512_add_pd(_mm512_unpacklo_pd(x, y), _mm512_unpackhi_pd(x, y))
+        };
+        let quad = |x: __m512d, y: __m512d| {
+            _mm512_add_pd(
+                _mm512_shuffle_f64x2::<0x88>(x, y),
+                _mm512_shuffle_f64x2::<0xDD>(x, y),
+            )
+        };
+        let (s01, s23) = (pair(a[0], a[1]), pair(a[2], a[3]));
+        let (s45, s67) = (pair(a[4], a[5]), pair(a[6], a[7]));
+        quad(quad(s01, s23), quad(s45, s67))
+    }
+
+    /// The recurrence block of [`super::recur_block`]: channel by channel, per block of 8
+    /// components the two anchors from `p` and `q`, then `r_k = fmsub(t, r_{k−1}, r_{k−2})`
+    /// for k = 2..15, each step's value added to its own accumulator (16 in registers).
+    ///
+    /// Caller: `ncp` a multiple of 8, every phasor array and `tc` ≥ `ncp`, `kr`, `ki` ≥
+    /// `m ncp`, `out` ≥ `16 m`.
     #[target_feature(enable = "avx512f")]
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
-    unsafe fn block<const S: usize, const M: usize>(
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        src: usize,
-        dst: usize,
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-        out: &mut [f64],
-    ) {
-        let mut acc = [[_mm512_setzero_pd(); M]; S];
-        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
-        for b in 0..ncp / LANES {
-            let o = b * LANES;
-            let k = b * M * LANES;
-            // SAFETY: the caller's bounds.
-            unsafe {
-                let c = _mm512_loadu_pd(rr.as_ptr().add(o));
-                let d = _mm512_loadu_pd(ri.as_ptr().add(o));
-                let mut x = _mm512_loadu_pd(pr.add(src * ncp + o));
-                let mut y = _mm512_loadu_pd(pi.add(src * ncp + o));
-                let mut xs = [x; S];
-                let mut ys = [y; S];
-                for j in 0..S {
-                    (x, y) = rot(x, y, c, d);
-                    _mm512_storeu_pd(pr.add((dst + j) * ncp + o), x);
-                    _mm512_storeu_pd(pi.add((dst + j) * ncp + o), y);
-                    (xs[j], ys[j]) = (x, y);
-                }
-                // Channel by channel, so each coefficient is loaded once into a register.
-                for ch in 0..M {
-                    let e = k + ch * LANES;
-                    let a = _mm512_loadu_pd(kr.as_ptr().add(e));
-                    let b = _mm512_loadu_pd(ki.as_ptr().add(e));
-                    for j in 0..S {
-                        acc[j][ch] = _mm512_fmadd_pd(a, xs[j], acc[j][ch]);
-                        acc[j][ch] = _mm512_fnmadd_pd(b, ys[j], acc[j][ch]);
-                    }
-                }
-            }
-        }
-        for (j, aj) in acc.iter().enumerate() {
-            for (ch, a) in aj.iter().enumerate() {
-                out[(dst + j) * M + ch] = reduce(*a);
-            }
-        }
-    }
-
-    /// `steps` steps (slot `steps − 1` → slots 0, 1, …) for `M` channels, in sub-blocks of
-    /// `S` steps, then single steps.
-    #[inline]
-    #[target_feature(enable = "avx512f")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn blocks<const S: usize, const M: usize>(
-        steps: usize,
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-        out: &mut [f64],
-    ) {
-        let mut src = steps - 1;
-        let mut dst = 0;
-        // SAFETY (all calls): the caller's bounds (see `advance_block`) cover slots 0..steps.
-        while dst + S <= steps {
-            unsafe { block::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
-            src = dst + S - 1;
-            dst += S;
-        }
-        while dst < steps {
-            unsafe { block::<1, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
-            src = dst;
-            dst += 1;
-        }
-    }
-
-    /// See [`super::advance_block`]; the caller checked the lengths.
-    #[target_feature(enable = "avx512f")]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) unsafe fn advance_block(
-        steps: usize,
+    pub(super) unsafe fn recur_block(
         ncp: usize,
         m: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        rr: &[f64],
-        ri: &[f64],
+        p: [&[f64]; 4],
+        tc: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        macro_rules! run {
-            ($s:literal, $m:literal) => {
-                blocks::<$s, $m>(steps, ncp, ph_re, ph_im, rr, ri, kr, ki, out)
-            };
-        }
-        // SAFETY: the caller's bounds.
-        unsafe {
-            match m {
-                0 => run!(4, 0),
-                1 => run!(4, 1),
-                2 => run!(4, 2),
-                3 => run!(4, 3),
-                4 => run!(4, 4),
-                5 => run!(3, 5),
-                6 => run!(3, 6),
-                7 => run!(3, 7),
-                _ => run!(3, 8),
+        let [pr, pi, qr, qi] = p;
+        // The anchors r_0, r_1 and 2 cos ωh of the 8 components at `o`.
+        let anchors = |o: usize, kk: usize| {
+            // SAFETY: the caller's bounds.
+            unsafe {
+                let cr = _mm512_loadu_pd(kr.as_ptr().add(kk));
+                let ci = _mm512_loadu_pd(ki.as_ptr().add(kk));
+                let x = _mm512_loadu_pd(pr.as_ptr().add(o));
+                let y = _mm512_loadu_pd(pi.as_ptr().add(o));
+                let r0 = _mm512_fmsub_pd(cr, x, _mm512_mul_pd(ci, y));
+                let x = _mm512_loadu_pd(qr.as_ptr().add(o));
+                let y = _mm512_loadu_pd(qi.as_ptr().add(o));
+                let r1 = _mm512_fmsub_pd(cr, x, _mm512_mul_pd(ci, y));
+                (r0, r1, _mm512_loadu_pd(tc.as_ptr().add(o)))
+            }
+        };
+        let nb = ncp / LANES;
+        for c in 0..m {
+            let mut acc = [_mm512_setzero_pd(); BLOCK];
+            // Two blocks of 8 per iteration: two independent recurrence chains (each step
+            // waits on the previous one's fused multiply-add), the first block's values
+            // added before the second's, as in component order.
+            let mut b = 0;
+            while b + 1 < nb {
+                let (mut r0, mut r1, t) = anchors(b * LANES, (b * m + c) * LANES);
+                let (mut s0, mut s1, u) = anchors((b + 1) * LANES, ((b + 1) * m + c) * LANES);
+                acc[0] = _mm512_add_pd(_mm512_add_pd(acc[0], r0), s0);
+                acc[1] = _mm512_add_pd(_mm512_add_pd(acc[1], r1), s1);
+                for k in 2..BLOCK {
+                    let r2 = _mm512_fmsub_pd(t, r1, r0);
+                    let s2 = _mm512_fmsub_pd(u, s1, s0);
+                    acc[k] = _mm512_add_pd(_mm512_add_pd(acc[k], r2), s2);
+                    (r0, r1) = (r1, r2);
+                    (s0, s1) = (s1, s2);
+                }
+                b += 2;
+            }
+            if b < nb {
+                let (mut r0, mut r1, t) = anchors(b * LANES, (b * m + c) * LANES);
+                acc[0] = _mm512_add_pd(acc[0], r0);
+                acc[1] = _mm512_add_pd(acc[1], r1);
+                for k in 2..BLOCK {
+                    let r2 = _mm512_fmsub_pd(t, r1, r0);
+                    acc[k] = _mm512_add_pd(acc[k], r2);
+                    (r0, r1) = (r1, r2);
+                }
+            }
+            let mut v = [0.0f64; BLOCK];
+            // SAFETY: v holds 16 values.
+            unsafe {
+                _mm512_storeu_pd(v.as_mut_ptr(), reduce8(&acc[..8]));
+                _mm512_storeu_pd(v.as_mut_ptr().add(LANES), reduce8(&acc[8..]));
+            }
+            for (k, x) in v.iter().enumerate() {
+                out[k * m + c] = *x;
             }
         }
     }
@@ -698,216 +652,137 @@ mod avx2 {
         rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
     }
 
-    /// `S` steps of one half of every block (`h` = 0: lanes 0-3, 4: lanes 4-7) for `M`
-    /// channels, as `avx512::block` does for whole blocks; returns the accumulators.
-    /// Caller: the bounds of `avx512::block`.
+    /// Half `h` (0: lanes 0-3, 4: lanes 4-7) of channel `c` over a time block, as
+    /// `avx512::recur_block` does for whole blocks of 8; the 16 accumulators are stored to
+    /// `acc[k]`. Caller: the bounds of `avx512::recur_block`.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn block_half<const S: usize, const M: usize>(
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        src: usize,
-        dst: usize,
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-        h: usize,
-    ) -> [[__m256d; M]; S] {
-        let mut acc = [[_mm256_setzero_pd(); M]; S];
-        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
-        for b in 0..ncp / LANES {
-            let o = b * LANES + h;
-            let k = b * M * LANES + h;
-            // SAFETY: the caller's bounds.
-            unsafe {
-                let c = _mm256_loadu_pd(rr.as_ptr().add(o));
-                let d = _mm256_loadu_pd(ri.as_ptr().add(o));
-                let mut x = _mm256_loadu_pd(pr.add(src * ncp + o));
-                let mut y = _mm256_loadu_pd(pi.add(src * ncp + o));
-                for (j, aj) in acc.iter_mut().enumerate() {
-                    (x, y) = rot(x, y, c, d);
-                    _mm256_storeu_pd(pr.add((dst + j) * ncp + o), x);
-                    _mm256_storeu_pd(pi.add((dst + j) * ncp + o), y);
-                    for (ch, a) in aj.iter_mut().enumerate() {
-                        let e = k + ch * LANES;
-                        *a = _mm256_fmadd_pd(_mm256_loadu_pd(kr.as_ptr().add(e)), x, *a);
-                        *a = _mm256_fnmadd_pd(_mm256_loadu_pd(ki.as_ptr().add(e)), y, *a);
-                    }
-                }
-            }
-        }
-        acc
-    }
-
-    /// Both halves of every block in one pass (for `S M ≤ 4`: the `4 S M` accumulators and
-    /// the 8 phasor and rotation registers fit the 16), so that the chains of the two
-    /// halves run side by side.
-    #[inline]
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
-    unsafe fn block_both<const S: usize, const M: usize>(
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        src: usize,
-        dst: usize,
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-    ) -> ([[__m256d; M]; S], [[__m256d; M]; S]) {
-        let mut lo = [[_mm256_setzero_pd(); M]; S];
-        let mut hi = [[_mm256_setzero_pd(); M]; S];
-        let (pr, pi) = (ph_re.as_mut_ptr(), ph_im.as_mut_ptr());
-        for b in 0..ncp / LANES {
-            let o = b * LANES;
-            let k = b * M * LANES;
-            // SAFETY: the caller's bounds.
-            unsafe {
-                let (s, r) = (src * ncp + o, o + 4);
-                let (cl, dl) = (
-                    _mm256_loadu_pd(rr.as_ptr().add(o)),
-                    _mm256_loadu_pd(ri.as_ptr().add(o)),
-                );
-                let (ch_, dh) = (
-                    _mm256_loadu_pd(rr.as_ptr().add(r)),
-                    _mm256_loadu_pd(ri.as_ptr().add(r)),
-                );
-                let (mut xl, mut yl) = (_mm256_loadu_pd(pr.add(s)), _mm256_loadu_pd(pi.add(s)));
-                let (mut xh, mut yh) = (
-                    _mm256_loadu_pd(pr.add(s + 4)),
-                    _mm256_loadu_pd(pi.add(s + 4)),
-                );
-                for j in 0..S {
-                    (xl, yl) = rot(xl, yl, cl, dl);
-                    (xh, yh) = rot(xh, yh, ch_, dh);
-                    let t = (dst + j) * ncp + o;
-                    _mm256_storeu_pd(pr.add(t), xl);
-                    _mm256_storeu_pd(pr.add(t + 4), xh);
-                    _mm256_storeu_pd(pi.add(t), yl);
-                    _mm256_storeu_pd(pi.add(t + 4), yh);
-                    for ch in 0..M {
-                        let (a, e) = (
-                            kr.as_ptr().add(k + ch * LANES),
-                            ki.as_ptr().add(k + ch * LANES),
-                        );
-                        lo[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a), xl, lo[j][ch]);
-                        hi[j][ch] = _mm256_fmadd_pd(_mm256_loadu_pd(a.add(4)), xh, hi[j][ch]);
-                        lo[j][ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(e), yl, lo[j][ch]);
-                        hi[j][ch] = _mm256_fnmadd_pd(_mm256_loadu_pd(e.add(4)), yh, hi[j][ch]);
-                    }
-                }
-            }
-        }
-        (lo, hi)
-    }
-
-    /// `S` steps for `M` channels (slot `src` → slots `dst..dst + S`): both halves in one
-    /// pass when their accumulators fit the registers, else the low and the high half as
-    /// two passes. Caller: the bounds of `avx512::block`.
-    #[inline]
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn block<const S: usize, const M: usize>(
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        src: usize,
-        dst: usize,
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-        out: &mut [f64],
-    ) {
-        // SAFETY: the caller's bounds.
-        let (lo, hi) = unsafe {
-            if S * M <= 4 {
-                block_both::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki)
-            } else {
-                (
-                    block_half::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, 0),
-                    block_half::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, 4),
-                )
-            }
-        };
-        for j in 0..S {
-            for ch in 0..M {
-                out[(dst + j) * M + ch] = reduce(lo[j][ch], hi[j][ch]);
-            }
-        }
-    }
-
-    /// `steps` steps for `M` channels in sub-blocks of `S` steps, then single steps.
-    #[inline]
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn blocks<const S: usize, const M: usize>(
-        steps: usize,
-        ncp: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        rr: &[f64],
-        ri: &[f64],
-        kr: &[f64],
-        ki: &[f64],
-        out: &mut [f64],
-    ) {
-        let mut src = steps - 1;
-        let mut dst = 0;
-        // SAFETY (all calls): the caller's bounds (see `advance_block`) cover slots 0..steps.
-        while dst + S <= steps {
-            unsafe { block::<S, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
-            src = dst + S - 1;
-            dst += S;
-        }
-        while dst < steps {
-            unsafe { block::<1, M>(ncp, ph_re, ph_im, src, dst, rr, ri, kr, ki, out) };
-            src = dst;
-            dst += 1;
-        }
-    }
-
-    /// See [`super::advance_block`]; the caller checked the lengths. Sub-blocks of `S`
-    /// steps with `S M` accumulators: both halves in one pass for S M ≤ 4, else one half
-    /// per pass, one step at a time (with 2 steps of 5 or 6 channels LLVM spilled 24-36
-    /// registers per block).
-    #[target_feature(enable = "avx2,fma")]
-    #[allow(clippy::too_many_arguments)]
-    pub(super) unsafe fn advance_block(
-        steps: usize,
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+    unsafe fn recur_half(
         ncp: usize,
         m: usize,
-        ph_re: &mut [f64],
-        ph_im: &mut [f64],
-        rr: &[f64],
-        ri: &[f64],
+        c: usize,
+        h: usize,
+        p: [&[f64]; 4],
+        tc: &[f64],
+        kr: &[f64],
+        ki: &[f64],
+        acc: &mut [[f64; 4]; BLOCK],
+    ) {
+        let [pr, pi, qr, qi] = p;
+        let mut a = [_mm256_setzero_pd(); BLOCK];
+        for b in 0..ncp / LANES {
+            let o = b * LANES + h;
+            let kk = (b * m + c) * LANES + h;
+            // SAFETY: the caller's bounds.
+            unsafe {
+                let cr = _mm256_loadu_pd(kr.as_ptr().add(kk));
+                let ci = _mm256_loadu_pd(ki.as_ptr().add(kk));
+                let x = _mm256_loadu_pd(pr.as_ptr().add(o));
+                let y = _mm256_loadu_pd(pi.as_ptr().add(o));
+                let mut r0 = _mm256_fmsub_pd(cr, x, _mm256_mul_pd(ci, y));
+                let x = _mm256_loadu_pd(qr.as_ptr().add(o));
+                let y = _mm256_loadu_pd(qi.as_ptr().add(o));
+                let mut r1 = _mm256_fmsub_pd(cr, x, _mm256_mul_pd(ci, y));
+                let t = _mm256_loadu_pd(tc.as_ptr().add(o));
+                a[0] = _mm256_add_pd(a[0], r0);
+                a[1] = _mm256_add_pd(a[1], r1);
+                for k in 2..BLOCK {
+                    let r2 = _mm256_fmsub_pd(t, r1, r0);
+                    a[k] = _mm256_add_pd(a[k], r2);
+                    (r0, r1) = (r1, r2);
+                }
+            }
+        }
+        for k in 0..BLOCK {
+            // SAFETY: acc[k] holds 4 values.
+            unsafe { _mm256_storeu_pd(acc[k].as_mut_ptr(), a[k]) };
+        }
+    }
+
+    /// [`super::recur_block`] with 256-bit registers: per channel, the low and the high
+    /// half of every block of 8 as two passes. Caller: the bounds of `avx512::recur_block`.
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn recur_block(
+        ncp: usize,
+        m: usize,
+        p: [&[f64]; 4],
+        tc: &[f64],
         kr: &[f64],
         ki: &[f64],
         out: &mut [f64],
     ) {
-        macro_rules! run {
-            ($s:literal, $m:literal) => {
-                blocks::<$s, $m>(steps, ncp, ph_re, ph_im, rr, ri, kr, ki, out)
-            };
-        }
-        // SAFETY: the caller's bounds.
-        unsafe {
-            match m {
-                0 => run!(4, 0),
-                1 => run!(4, 1),
-                2 => run!(2, 2),
-                3 => run!(1, 3),
-                4 => run!(1, 4),
-                5 => run!(1, 5),
-                6 => run!(1, 6),
-                7 => run!(1, 7),
-                _ => run!(1, 8),
+        let mut lo = [[0.0f64; 4]; BLOCK];
+        let mut hi = [[0.0f64; 4]; BLOCK];
+        for c in 0..m {
+            // SAFETY: the caller's bounds.
+            unsafe {
+                recur_half(ncp, m, c, 0, p, tc, kr, ki, &mut lo);
+                recur_half(ncp, m, c, 4, p, tc, kr, ki, &mut hi);
+            }
+            for k in 0..BLOCK {
+                let (l, h) = (&lo[k], &hi[k]);
+                out[k * m + c] = ((l[0] + l[1]) + (l[2] + l[3])) + ((h[0] + h[1]) + (h[2] + h[3]));
             }
         }
+    }
+
+    /// `r_k` of 4 components at `o` (the recurrence of [`super::recur_block`]).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn recur_at(
+        cr: &[f64],
+        ci: &[f64],
+        p: [&[f64]; 4],
+        tc: &[f64],
+        k: usize,
+        o: usize,
+    ) -> __m256d {
+        let [pr, pi, qr, qi] = p;
+        // SAFETY: the caller's bounds (o + 4 ≤ every length).
+        unsafe {
+            let a = _mm256_loadu_pd(cr.as_ptr().add(o));
+            let b = _mm256_loadu_pd(ci.as_ptr().add(o));
+            let x = _mm256_loadu_pd(pr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(pi.as_ptr().add(o));
+            let mut r0 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            if k == 0 {
+                return r0;
+            }
+            let x = _mm256_loadu_pd(qr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(qi.as_ptr().add(o));
+            let mut r1 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            let t = _mm256_loadu_pd(tc.as_ptr().add(o));
+            for _ in 1..k {
+                let r2 = _mm256_fmsub_pd(t, r1, r0);
+                (r0, r1) = (r1, r2);
+            }
+            r1
+        }
+    }
+
+    /// [`super::recur_eval`] (one channel at offset `k`). Caller: every slice ≥ `cr.len()`,
+    /// a multiple of 8.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn recur_eval(
+        cr: &[f64],
+        ci: &[f64],
+        p: [&[f64]; 4],
+        tc: &[f64],
+        k: usize,
+    ) -> f64 {
+        let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        for b in 0..cr.len() / LANES {
+            let o = b * LANES;
+            // SAFETY: the caller's bounds.
+            unsafe {
+                lo = _mm256_add_pd(lo, recur_at(cr, ci, p, tc, k, o));
+                hi = _mm256_add_pd(hi, recur_at(cr, ci, p, tc, k, o + 4));
+            }
+        }
+        reduce(lo, hi)
     }
 
     /// `NB` blocks of 4 rows starting at row `r0`, all columns, kept in registers.
@@ -1004,6 +879,7 @@ fn re_dot_level(level: u8, cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f6
 /// `Re Σ_i (cr_i + i ci_i)(pr_i + i pi_i)` in the fixed order (lengths: multiples of 8; a
 /// partial last block is ignored).
 #[inline]
+#[allow(dead_code)]
 pub(crate) fn re_dot(cr: &[f64], ci: &[f64], pr: &[f64], pi: &[f64]) -> f64 {
     re_dot_level(level(), cr, ci, pr, pi)
 }
@@ -1028,185 +904,155 @@ fn rotate_level(level: u8, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64
 }
 
 /// Advance unit phasors `p ← p·r` (lengths: multiples of 8; the shortest slice's length is
-/// rotated). The reference of the phasor bits in the tests; the stepper rotates with
-/// [`advance_block`].
+/// rotated). The stepper rotates its block anchors with it.
 #[inline]
 #[allow(dead_code)]
 pub(crate) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_level(level(), pr, pi, rr, ri)
 }
 
-/// Steps per time block of a bank with `m` tracked channels: the phasor slots it keeps (see
-/// [`advance_block`]). A function of `m` only, not of the instruction set, so the slots and
-/// the bits are the same everywhere.
-pub(crate) const fn block_steps(m: usize) -> usize {
-    if m <= 4 {
-        4
-    } else {
-        3
-    }
-}
+/// Steps per time block of the wave-component banks ([`recur_block`]), on every instruction
+/// set and for any number of tracked channels, so that the blocks (and the bits) are the
+/// same everywhere.
+pub(crate) const BLOCK: usize = 16;
 
-/// [`advance_block`] with the implementation `isa` (the baseline if `isa` is not
+/// [`recur_block`] with the implementation `isa` (the baseline if `isa` is not
 /// [`supported`]).
 #[inline]
-#[allow(clippy::too_many_arguments)]
 #[allow(dead_code)]
-pub(crate) fn advance_block_on(
+pub(crate) fn recur_block_on(
     isa: Isa,
-    steps: usize,
     ncp: usize,
-    ph_re: &mut [f64],
-    ph_im: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
+    p: [&[f64]; 4],
+    tc: &[f64],
     packed_re: &[f64],
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    advance_block_level(
-        checked(isa),
-        steps,
-        ncp,
-        ph_re,
-        ph_im,
-        rr,
-        ri,
-        packed_re,
-        packed_im,
-        out,
-    )
+    recur_block_level(checked(isa), ncp, p, tc, packed_re, packed_im, out)
 }
 
 #[inline]
-#[allow(clippy::too_many_arguments)]
-fn advance_block_level(
+fn recur_block_level(
     level: u8,
-    steps: usize,
     ncp: usize,
-    ph_re: &mut [f64],
-    ph_im: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
+    p: [&[f64]; 4],
+    tc: &[f64],
     packed_re: &[f64],
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    if steps == 0 || ncp == 0 {
-        return;
-    }
-    let m = out.len() / steps;
+    let m = out.len() / BLOCK;
     assert!(
         ncp.is_multiple_of(LANES)
-            && m <= 8
-            && out.len() == steps * m
-            && ph_re.len() >= steps * ncp
-            && ph_im.len() >= steps * ncp
-            && rr.len() >= ncp
-            && ri.len() >= ncp
+            && out.len() == BLOCK * m
+            && p.iter().all(|s| s.len() >= ncp)
+            && tc.len() >= ncp
             && packed_re.len() >= m * ncp
             && packed_im.len() >= m * ncp,
-        "advance_block: {steps} slots of {ncp} components, {} outputs: lengths do not match",
+        "recur_block: {ncp} components, {} outputs: lengths do not match",
         out.len()
     );
+    if m == 0 || ncp == 0 {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
     let (kr, ki) = (packed_re, packed_im);
     match level {
         // SAFETY: see `re_dot_level`; the lengths were checked above.
         #[cfg(target_arch = "x86_64")]
-        3 => unsafe { avx512::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
+        3 => unsafe { avx512::recur_block(ncp, m, p, tc, kr, ki, out) },
         #[cfg(target_arch = "x86_64")]
-        2 => unsafe { avx2::advance_block(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out) },
-        _ => advance_block_base(steps, ncp, m, ph_re, ph_im, rr, ri, kr, ki, out),
+        2 => unsafe { avx2::recur_block(ncp, m, p, tc, kr, ki, out) },
+        _ => recur_block_base(ncp, m, p, tc, kr, ki, out),
     }
 }
 
-/// Advance the phasors by `steps` steps and evaluate `m = out.len() / steps` (at most 8)
-/// packed channels (see [`pack`]) at each of them. The phasors are `steps` slots of `ncp`
-/// (a multiple of 8) components, slot `s` at `s ncp` in `ph_re`, `ph_im`: slot `steps − 1`
-/// holds those of the current step k on entry; on return slot `j` holds those of step
-/// k + 1 + j (the successive rotations, bitwise what `steps` calls of [`rotate`] give) and
-/// `out[j m + c]` channel `c` at them (bitwise [`re_dot`] of its coefficients at slot `j`).
-/// The coefficients are read once per sub-block of steps whose accumulators fit the
-/// registers (AVX-512: 4 steps for m ≤ 6, 3 for m = 7, 8). Panics if a length does not
-/// match.
+/// The wave parts of `m = out.len() / BLOCK` packed channels (see [`pack`]) at the
+/// [`BLOCK`] steps k = 0..15 of a time block, by the three-term recurrence of a sampled
+/// sinusoid: for component `i` with coefficient `c_i`, phasor `p_i = e^{iω_i t_b}` at the
+/// block's first step, `q_i = p_i e^{iω_i h}` (`p` = [p_re, p_im, q_re, q_im]) and
+/// `t_i = 2 cos ω_i h` (`tc`),
+///
+/// `r_0 = Re(c p) = fma(c_re, p_re, −(c_im p_im))`, `r_1 = Re(c q)` (the same form),
+/// `r_k = fma(t, r_{k−1}, −r_{k−2})` (k ≥ 2),
+///
+/// the Chebyshev recurrence `cos((k+1)θ + φ) = 2 cos θ cos(kθ + φ) − cos((k−1)θ + φ)` of
+/// `r_k = Re(c_i e^{iω_i t_{b+k}})`. Each step's values accumulate in the fixed 8-lane order
+/// (`acc ← acc + r_k`, lanes combined as `((a0+a1)+(a2+a3))+((a4+a5)+(a6+a7))`), so
+/// `out[k m + j]` is bitwise [`recur_eval`] of channel `j` at offset `k` on every
+/// instruction set. One fused multiply-add and one add per component, channel and step
+/// (the rotation and complex dot product it replaced cost two fused multiply-adds per
+/// channel plus four operations of rotation per component and step).
+///
+/// Rounding: a rounding δ at step j reaches step k as δ·sin((k−j)θ)/sin θ, at most (k − j)δ,
+/// so the per-step roundings add at most ~k²/2 u |c_i| by k = 15 (≈ 1.4·10⁻¹⁴ |c_i|);
+/// `t_i` rounded to the nearest double changes the recurrence's frequency by at most
+/// u/(2 sin θ_i) per step, i.e. an error below k·u|c_i|/(2 sin θ_i) (1.7·10⁻¹³ |c_i| at
+/// θ = ω h = 0.01). Nothing accumulates beyond a block: the next block starts from
+/// phasors rotated by `e^{iω_i 16 h}`.
+///
+/// Panics if a length does not match (phasor arrays and `tc` ≥ `ncp`, a multiple of 8;
+/// packed channels ≥ `m ncp`).
 #[inline]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn advance_block(
-    steps: usize,
+pub(crate) fn recur_block(
     ncp: usize,
-    ph_re: &mut [f64],
-    ph_im: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
+    p: [&[f64]; 4],
+    tc: &[f64],
     packed_re: &[f64],
     packed_im: &[f64],
     out: &mut [f64],
 ) {
-    advance_block_level(
-        level(),
-        steps,
-        ncp,
-        ph_re,
-        ph_im,
-        rr,
-        ri,
-        packed_re,
-        packed_im,
-        out,
-    )
+    recur_block_level(level(), ncp, p, tc, packed_re, packed_im, out)
 }
 
-/// [`advance_eval`] with the implementation `isa` (the baseline if `isa` is not
+/// [`recur_eval`] with the implementation `isa` (the baseline if `isa` is not
 /// [`supported`]).
 #[inline]
-#[allow(clippy::too_many_arguments)]
 #[allow(dead_code)]
-pub(crate) fn advance_eval_on(
+pub(crate) fn recur_eval_on(
     isa: Isa,
-    pr: &mut [f64],
-    pi: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
-    packed_re: &[f64],
-    packed_im: &[f64],
-    out: &mut [f64],
-) {
-    let m = out.len().min(8);
-    let ncp = pr.len();
-    advance_block_on(
-        isa,
-        1,
-        ncp,
-        pr,
-        pi,
-        rr,
-        ri,
-        packed_re,
-        packed_im,
-        &mut out[..m],
-    )
+    cr: &[f64],
+    ci: &[f64],
+    p: [&[f64]; 4],
+    tc: &[f64],
+    k: usize,
+) -> f64 {
+    recur_eval_level(checked(isa), cr, ci, p, tc, k)
 }
 
-/// One step of [`advance_block`] in place: advance the phasors (length a multiple of 8) and
-/// evaluate up to 8 packed channels at the new phasors into `out` (with more than 8 outputs
-/// only the first 8 are written).
 #[inline]
-#[allow(dead_code)]
-pub(crate) fn advance_eval(
-    pr: &mut [f64],
-    pi: &mut [f64],
-    rr: &[f64],
-    ri: &[f64],
-    packed_re: &[f64],
-    packed_im: &[f64],
-    out: &mut [f64],
-) {
-    let m = out.len().min(8);
-    let ncp = pr.len();
-    advance_block(1, ncp, pr, pi, rr, ri, packed_re, packed_im, &mut out[..m])
+fn recur_eval_level(
+    level: u8,
+    cr: &[f64],
+    ci: &[f64],
+    p: [&[f64]; 4],
+    tc: &[f64],
+    k: usize,
+) -> f64 {
+    let n = cr.len();
+    assert!(
+        n.is_multiple_of(LANES) && ci.len() >= n && p.iter().all(|s| s.len() >= n) && tc.len() >= n,
+        "recur_eval: {n} coefficients: lengths do not match"
+    );
+    match level {
+        // SAFETY: see `re_dot_level`; the lengths were checked above. The AVX2 body serves
+        // AVX-512 machines too (an evaluation on demand, not the hot path).
+        #[cfg(target_arch = "x86_64")]
+        2 | 3 => unsafe { avx2::recur_eval(cr, ci, p, tc, k) },
+        _ => recur_eval_base(cr, ci, p, tc, k),
+    }
 }
 
-/// Pack channels (each a slice of padded length) block-wise for [`advance_eval`]: per block of
+/// One channel (coefficients `cr`, `ci`, a multiple of 8 long) at step `k` of a time block,
+/// bitwise what [`recur_block`] gives for it: `Re Σ_i c_i e^{iω_i t_{b+k}}` by the same
+/// recurrence from the same phasors. Costs k + 2 operations per component.
+#[inline]
+pub(crate) fn recur_eval(cr: &[f64], ci: &[f64], p: [&[f64]; 4], tc: &[f64], k: usize) -> f64 {
+    recur_eval_level(level(), cr, ci, p, tc, k)
+}
+
+/// Pack channels (each a slice of padded length) block-wise for [`recur_block`]: per block of
 /// 8 components, the 8 coefficients of channel 0, then of channel 1, ...
 pub(crate) fn pack(channels: &[&[f64]]) -> Vec<f64> {
     let m = channels.len();

@@ -15,18 +15,22 @@
 //! component, at set-up; well-posed for every real ω_i including 0 because A is stable),
 //! one has `G_i q_i = X_i e^{iω_i h} − Φ X_i`, so `x = x_h + x_p` where the homogeneous part
 //! obeys `x_h,{k+1} = Φ x_h,k + Γ u_k` exactly. A step then costs one n × n product plus
-//! one complex multiply per component (the phasors e^{iω_i t_k}, struct of arrays); the full
-//! state, the outputs or the wave force are formed only when asked for (`state`, `outputs`,
-//! `output`, `wave_force`: one real dot product of length 2N per channel), so a loop that
-//! measures a few signals per step pays for those only. Up to 8 outputs can be *tracked*
-//! ([`Stepper::track_outputs`]): their wave parts are accumulated in the same pass over the
-//! components as the phasor advance, and their `C x_h` once per step, so reading them costs a
-//! few flops (the closed loop tracks heave, pitch, their rates and accelerations). The wave
-//! parts depend on time only, so the bank advances a time block of 3 or 4 steps per pass
-//! (`kernel::advance_block`), keeping every step's phasors and tracked values in slots; a
-//! step within the block only moves to the next slot. The
-//! kernels (`sim::kernel`) sum in a fixed 8-lane FMA order, so a tracked value is bitwise the
-//! untracked one, and the bits do not depend on the instruction set chosen at run time.
+//! the wave parts of the outputs it needs (the phasors e^{iω_i t_k}, struct of arrays); the
+//! full state, the outputs or the wave force are formed only when asked for (`state`,
+//! `outputs`, `output`, `wave_force`: one pass over the components per channel), so a
+//! loop that measures a few signals per step pays for those only. Up to 8 outputs can be
+//! *tracked* ([`Stepper::track_outputs`]): their wave parts are computed a time block of 16
+//! steps at a time (`kernel::recur_block`: from the phasors at the block's first two steps,
+//! the recurrence r_k = 2 cos(ω_i h) r_{k−1} − r_{k−2} of each sampled sinusoid, no rotation
+//! within the block), and their `C x_h` once per step, so reading them costs a few flops (the
+//! closed loop tracks heave, pitch, their rates and accelerations). The bank keeps only the
+//! block's anchor phasors, rotated by e^{iω_i 16h} from block to block; an untracked channel
+//! is evaluated by the same recurrence from the same anchors (`kernel::recur_eval`), so a
+//! tracked value is bitwise the untracked one, and the kernels (`sim::kernel`) sum in a fixed
+//! 8-lane order, so the bits do not depend on the instruction set chosen at run time. The
+//! recurrence's rounding stays below ~15²u + 15u/(2 sin ω_i h) of each component's
+//! amplitude (10⁻¹³ of it at ω_i h = 0.01; summaries of the bundled scenarios moved by at
+//! most 4·10⁻¹³ relative against the rotating bank it replaced).
 //! Nothing lags by half a step: the forcing is integrated exactly, component by component.
 //!
 //! The ramp `R(t) = ½(1 − cos(πt/t_r))` (WEC-Sim's, timedomain.md §1.1) times a sinusoid is
@@ -396,9 +400,11 @@ fn rotate_plain(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
 
 /// A bank of sinusoids with per-channel complex coefficients (struct of arrays, zero-padded
 /// to a multiple of [`kernel::LANES`] components, 64-byte aligned), and up to 8 tracked
-/// output channels whose values are evaluated in the same pass as the phasor rotation, a
-/// time block of `steps` steps at a time (the phasors and tracked values of each step of the
-/// block in a slot of its own; `cur` is the current step's).
+/// output channels whose values are computed a time block of [`kernel::BLOCK`] steps at a
+/// time (`kernel::recur_block`) from the block's anchor phasors `p = e^{iω t_b}` and
+/// `q = p e^{iωh}`; `cur` is the current step's offset in the block. Every channel, tracked
+/// or not, is evaluated by the same recurrence from the same anchors (`kernel::recur_eval`),
+/// so a tracked value is bitwise the untracked one.
 #[derive(Debug, Clone)]
 struct Bank {
     /// Number of components.
@@ -406,16 +412,20 @@ struct Bank {
     /// Padded length of every component array.
     ncp: usize,
     omega: Vec<f64>,
+    /// e^{iωh}: one step.
     rot_re: kernel::AlignedVec,
     rot_im: kernel::AlignedVec,
-    /// Phasors of the `steps` steps of the current time block, slot `s` at `s ncp` (slot
-    /// 0 is also what `new` fills: the phasors at t0 with one slot).
+    /// e^{iω 16h}: one block.
+    blk_re: kernel::AlignedVec,
+    blk_im: kernel::AlignedVec,
+    /// 2 cos ωh.
+    tc: kernel::AlignedVec,
+    /// The anchors: phasors at the block's first step (`p`) and at the next (`q`).
     p_re: kernel::AlignedVec,
     p_im: kernel::AlignedVec,
-    /// Slots of a time block (`kernel::block_steps` of the tracked count; 1 until
-    /// `set_tracked`).
-    steps: usize,
-    /// The slot of the current step.
+    q_re: kernel::AlignedVec,
+    q_im: kernel::AlignedVec,
+    /// The current step's offset in the block (0..16).
     cur: usize,
     /// State channels: n rows of `ncp` (row j contiguous).
     x_re: kernel::AlignedVec,
@@ -426,12 +436,12 @@ struct Bank {
     /// Force channels: 2 rows of `ncp`.
     f_re: kernel::AlignedVec,
     f_im: kernel::AlignedVec,
-    /// Tracked output channels packed for `kernel::advance_block`.
+    /// Tracked output channels packed for `kernel::recur_block`.
     packed_re: kernel::AlignedVec,
     packed_im: kernel::AlignedVec,
     /// Number of tracked channels.
     m: usize,
-    /// Values of the tracked channels at every slot's phasors (slot `s` at `s m`).
+    /// Values of the tracked channels at every step of the block (offset `k` at `k m`).
     tracked: Vec<f64>,
 }
 
@@ -447,8 +457,8 @@ impl Bank {
         )
     }
 
-    /// Build from (ω, q) pairs at time t0; the state channels are in the stepper's
-    /// coordinates (`solver`'s: modal or the plant's own).
+    /// Build from (ω, q) pairs at time t0 (the first block starts there); the state
+    /// channels are in the stepper's coordinates (`solver`'s: modal or the plant's own).
     fn new(
         solver: &ResponseSolver,
         plant: &Plant,
@@ -460,15 +470,20 @@ impl Bank {
         let p = plant.n_outputs();
         let nc = comps.len();
         let ncp = kernel::padded(nc);
+        let zeros = || kernel::AlignedVec::zeros(ncp);
         let mut bank = Bank {
             nc,
             ncp,
             omega: Vec::with_capacity(nc),
-            rot_re: kernel::AlignedVec::zeros(ncp),
-            rot_im: kernel::AlignedVec::zeros(ncp),
-            p_re: kernel::AlignedVec::zeros(ncp),
-            p_im: kernel::AlignedVec::zeros(ncp),
-            steps: 1,
+            rot_re: zeros(),
+            rot_im: zeros(),
+            blk_re: zeros(),
+            blk_im: zeros(),
+            tc: zeros(),
+            p_re: zeros(),
+            p_im: zeros(),
+            q_re: zeros(),
+            q_im: zeros(),
             cur: 0,
             x_re: kernel::AlignedVec::zeros(n * ncp),
             x_im: kernel::AlignedVec::zeros(n * ncp),
@@ -498,21 +513,22 @@ impl Bank {
                 bank.f_im[j * ncp + i] = qj.im;
             }
             bank.omega.push(*w);
-            let r = Complex64::from_polar(1.0, w * h);
-            bank.rot_re[i] = r.re;
-            bank.rot_im[i] = r.im;
-            let p0 = Complex64::from_polar(1.0, w * t0);
-            bank.p_re[i] = p0.re;
-            bank.p_im[i] = p0.im;
+            let (s, c) = (w * h).sin_cos();
+            bank.rot_re[i] = c;
+            bank.rot_im[i] = s;
+            bank.tc[i] = 2.0 * c;
+            let (s, c) = (w * h * kernel::BLOCK as f64).sin_cos();
+            bank.blk_re[i] = c;
+            bank.blk_im[i] = s;
         }
         solver.batch_outputs(plant, &mut bank);
+        bank.set_phase(t0);
         Ok(bank)
     }
 
-    /// Track the output channels `rows` (at most 8): their values are then computed with every
-    /// phasor advance, a time block of `kernel::block_steps(rows.len())` steps at a time. The
-    /// current phasors move to the last slot of the new block layout (bits unchanged), so
-    /// the next `advance` starts a block from them.
+    /// Track the output channels `rows` (at most 8): their values are then computed for a
+    /// whole time block at once, from the current block's anchors (bits unchanged: every
+    /// value is the untracked one).
     fn set_tracked(&mut self, rows: &[usize]) {
         let ncp = self.ncp;
         let re: Vec<&[f64]> = rows
@@ -526,50 +542,42 @@ impl Bank {
         self.packed_re = kernel::pack(&re).into();
         self.packed_im = kernel::pack(&im).into();
         self.m = rows.len();
-        let steps = kernel::block_steps(self.m);
-        let mut p_re = kernel::AlignedVec::zeros(steps * ncp);
-        let mut p_im = kernel::AlignedVec::zeros(steps * ncp);
-        p_re[(steps - 1) * ncp..].copy_from_slice(self.p_re());
-        p_im[(steps - 1) * ncp..].copy_from_slice(self.p_im());
-        (self.p_re, self.p_im) = (p_re, p_im);
-        (self.steps, self.cur) = (steps, steps - 1);
-        self.tracked = vec![0.0; steps * self.m];
-        self.refresh_tracked(rows);
+        self.tracked = vec![0.0; kernel::BLOCK * self.m];
+        self.refresh_tracked();
     }
 
-    /// Set the current phasors to `e^{iω t}` (the plain bank at the end of the ramp) as the
-    /// last slot of a block, so the next `advance` starts a block from them; the tracked
-    /// values are stale until `refresh_tracked`.
+    /// Start a block at the current step with the anchors `e^{iω t}` (t0, and the plain
+    /// bank at the end of the ramp); the tracked values are stale until `refresh_tracked`.
     fn set_phase(&mut self, t: f64) {
-        let ncp = self.ncp;
-        self.cur = self.steps - 1;
-        let base = self.cur * ncp;
+        self.cur = 0;
         for (i, w) in self.omega.iter().enumerate() {
-            let p0 = Complex64::from_polar(1.0, w * t);
-            self.p_re[base + i] = p0.re;
-            self.p_im[base + i] = p0.im;
+            let (s, c) = (w * t).sin_cos();
+            self.p_re[i] = c;
+            self.p_im[i] = s;
         }
+        self.refresh_q();
     }
 
-    /// Evaluate the tracked channels `rows` at the current phasors (untracked path; bitwise
-    /// what the block kernel gives).
-    fn refresh_tracked(&mut self, rows: &[usize]) {
-        let base = self.cur * self.m;
-        for (t, &r) in rows.iter().enumerate() {
-            self.tracked[base + t] = self.eval(&self.y_re, &self.y_im, r);
+    /// q ← p e^{iωh} (the rotation kernel's roundings).
+    fn refresh_q(&mut self) {
+        self.q_re.copy_from_slice(&self.p_re);
+        self.q_im.copy_from_slice(&self.p_im);
+        kernel::rotate(&mut self.q_re, &mut self.q_im, &self.rot_re, &self.rot_im);
+    }
+
+    /// Compute the tracked channels over the current block.
+    fn refresh_tracked(&mut self) {
+        if self.m == 0 {
+            return;
         }
-    }
-
-    /// The phasors of the current step (real parts).
-    #[inline]
-    fn p_re(&self) -> &[f64] {
-        &self.p_re[self.cur * self.ncp..(self.cur + 1) * self.ncp]
-    }
-
-    /// The phasors of the current step (imaginary parts).
-    #[inline]
-    fn p_im(&self) -> &[f64] {
-        &self.p_im[self.cur * self.ncp..(self.cur + 1) * self.ncp]
+        kernel::recur_block(
+            self.ncp,
+            [&self.p_re, &self.p_im, &self.q_re, &self.q_im],
+            &self.tc,
+            &self.packed_re,
+            &self.packed_im,
+            &mut self.tracked,
+        );
     }
 
     /// Tracked channel `t` at the current step.
@@ -603,38 +611,37 @@ impl Bank {
         self.y_im.extend_from_slice(&im);
     }
 
-    /// One step: the next slot of the current time block, or, after its last one, a new
-    /// block of `steps` steps from it (`kernel::advance_block`: the rotations and the
-    /// tracked values of all of them in one pass over the components).
+    /// One step: the next offset of the current time block, or, after its last one, a new
+    /// block (anchors rotated by e^{iω 16h}, the tracked values of its 16 steps in one
+    /// pass over the components, `kernel::recur_block`).
     #[inline]
     fn advance(&mut self) {
-        if self.cur + 1 < self.steps {
+        if self.cur + 1 < kernel::BLOCK {
             self.cur += 1;
             return;
         }
         self.cur = 0;
         if self.nc > 0 {
-            kernel::advance_block(
-                self.steps,
-                self.ncp,
-                &mut self.p_re,
-                &mut self.p_im,
-                &self.rot_re,
-                &self.rot_im,
-                &self.packed_re,
-                &self.packed_im,
-                &mut self.tracked,
-            );
+            kernel::rotate(&mut self.p_re, &mut self.p_im, &self.blk_re, &self.blk_im);
+            self.refresh_q();
+            self.refresh_tracked();
         }
     }
 
+    /// Channel `row` of `re`, `im` at the current step.
     #[inline]
     fn eval(&self, re: &[f64], im: &[f64], row: usize) -> f64 {
         if self.nc == 0 {
             return 0.0;
         }
         let (a, b) = Self::channel(re, im, row, self.ncp);
-        kernel::re_dot(a, b, self.p_re(), self.p_im())
+        kernel::recur_eval(
+            a,
+            b,
+            [&self.p_re, &self.p_im, &self.q_re, &self.q_im],
+            &self.tc,
+            self.cur,
+        )
     }
 
     /// Σ_i |X_i| (Euclidean norm of each component's state amplitude).
@@ -1223,9 +1230,7 @@ impl Stepper for ExactStepper {
             // Switch banks at t_r: keep x continuous.
             let t = self.k as f64 * self.h;
             self.plain.set_phase(t);
-            let tracked = std::mem::take(&mut self.tracked);
-            self.plain.refresh_tracked(&tracked);
-            self.tracked = tracked;
+            self.plain.refresh_tracked();
             for j in 0..n {
                 let r = self
                     .ramp_bank

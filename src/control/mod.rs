@@ -376,8 +376,10 @@ impl Controller for Passive {
 /// `n dt`), receives the true time since its previous sample as its `dt`, and its demand is
 /// held in between. With T_s a multiple of the simulation step, samples fall exactly every
 /// `T_s/dt` steps (test `zero_order_hold_samples_at_its_own_rate`).
-pub struct Sampled {
-    inner: Box<dyn Controller>,
+///
+/// Generic in the inner controller (default `dyn Controller`): the configured PID is held as
+/// `Sampled<Pid>`, so its update is a static, inlined call.
+pub struct Sampled<C: Controller + ?Sized = dyn Controller> {
     period_s: f64,
     next_k: u64,
     /// `next_k T_s` (the due test's right side, formed when `next_k` changes).
@@ -387,15 +389,12 @@ pub struct Sampled {
     last_t: Option<f64>,
     held: ActuatorDemand,
     samples: u64,
+    inner: Box<C>,
 }
 
-impl Sampled {
+impl<C: Controller + ?Sized> Sampled<C> {
     /// Wrap `inner` with sample period `period_s` \[s\] (> 0) for `n_actuators` actuators.
-    pub fn new(
-        inner: Box<dyn Controller>,
-        period_s: f64,
-        n_actuators: usize,
-    ) -> Result<Self, InvalidInput> {
+    pub fn new(inner: Box<C>, period_s: f64, n_actuators: usize) -> Result<Self, InvalidInput> {
         let period_s = crate::error::positive("sample_period_s", period_s)?;
         Ok(Self {
             inner,
@@ -426,13 +425,14 @@ impl Sampled {
         t + self.tol_s >= self.next_t_s
     }
 
+    #[inline]
     fn set_next_k(&mut self, k: u64) {
         self.next_k = k;
         self.next_t_s = k as f64 * self.period_s;
     }
 }
 
-impl Controller for Sampled {
+impl<C: Controller + ?Sized> Controller for Sampled<C> {
     fn name(&self) -> &str {
         self.inner.name()
     }
@@ -450,8 +450,9 @@ impl Controller for Sampled {
                 Some(last) => t - last,
                 None => self.period_s,
             };
-            self.inner.update_into(t, h, y, out);
-            self.held = *out;
+            // The inner demand goes to the hold first, then out (one copy, as before).
+            self.inner.update_into(t, h, y, &mut self.held);
+            *out = self.held;
             self.last_t = Some(t);
             self.samples += 1;
             // Next sample instant strictly after t: floor(q) + 1 with q = (t + tol)/T_s. The

@@ -1,6 +1,13 @@
 //! Discrete PID loops with a filtered derivative and anti-windup.
+//!
+//! The hot state of every loop (its constants and its integrator, filter and previous
+//! measurement) is one compact record in a contiguous vector, the measured signal is read
+//! without a branch on its kind (`y[a] − x y[b]`, see [`SignalTap`]), and the per-actuator
+//! sums follow a flat list of loop indices formed once: no per-step zeroing, matching on
+//! signal kinds, or scattered adds into the demand.
 
 use super::{ActuatorDemand, Controller, Measurement, Signal, SignalSet};
+use crate::actuators::MAX_ACTUATORS;
 use crate::error::InvalidInput;
 use crate::sim::LoopSample;
 
@@ -49,8 +56,88 @@ pub struct PidLoopSpec {
     pub output_max_rad: f64,
 }
 
+/// Slots of the measurement vector a loop reads (`Measurement` fields in a fixed order and a
+/// constant zero).
+const Y_HEAVE: u8 = 0;
+const Y_HEAVE_VEL: u8 = 1;
+const Y_HEAVE_ACC: u8 = 2;
+const Y_PITCH: u8 = 3;
+const Y_PITCH_RATE: u8 = 4;
+const Y_PITCH_ACC: u8 = 5;
+const Y_ZERO: u8 = 6;
+const Y_LEN: usize = 7;
+
+/// A signal as `y[a] − x · y[b]` over the measurement vector: a point signal is exactly
+/// [`Measurement::signal`]'s `η − x θ`; a basic one reads `y[a] − 0·0 = y[a]` bit for bit
+/// (`v − (+0) = v` for every v, −0 and NaN included), so no branch on the signal kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SignalTap {
+    a: u8,
+    b: u8,
+    x_m: f64,
+}
+
+impl SignalTap {
+    fn of(s: Signal) -> Self {
+        let basic = |a| Self {
+            a,
+            b: Y_ZERO,
+            x_m: 0.0,
+        };
+        match s {
+            Signal::Heave => basic(Y_HEAVE),
+            Signal::HeaveVelocity => basic(Y_HEAVE_VEL),
+            Signal::HeaveAcceleration => basic(Y_HEAVE_ACC),
+            Signal::Pitch => basic(Y_PITCH),
+            Signal::PitchRate => basic(Y_PITCH_RATE),
+            Signal::PitchAcceleration => basic(Y_PITCH_ACC),
+            Signal::VerticalDisplacement { x_m } => Self {
+                a: Y_HEAVE,
+                b: Y_PITCH,
+                x_m,
+            },
+            Signal::VerticalVelocity { x_m } => Self {
+                a: Y_HEAVE_VEL,
+                b: Y_PITCH_RATE,
+                x_m,
+            },
+            Signal::VerticalAcceleration { x_m } => Self {
+                a: Y_HEAVE_ACC,
+                b: Y_PITCH_ACC,
+                x_m,
+            },
+        }
+    }
+
+    #[inline(always)]
+    fn read(&self, y: &[f64; Y_LEN]) -> f64 {
+        y[self.a as usize] - self.x_m * y[self.b as usize]
+    }
+}
+
+/// [`AntiWindup`] in the hot record (back-calculation keeps T_t: `h/T_t` stays a division,
+/// as the formula is written).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Aw {
+    None,
+    Clamping,
+    Back(f64),
+}
+
+/// One loop's constants and state, together (the hot record).
 #[derive(Debug, Clone, PartialEq)]
-struct LoopState {
+struct HotLoop {
+    tap: SignalTap,
+    setpoint: f64,
+    kp: f64,
+    ki: f64,
+    kd: f64,
+    tf: f64,
+    bias: f64,
+    lo: f64,
+    hi: f64,
+    aw: Aw,
+    // State.
     integral: f64,
     derivative: f64,
     y_prev: f64,
@@ -59,21 +146,101 @@ struct LoopState {
     h_bits: u64,
     /// `T_f/(T_f + h)` and `kd/(T_f + h)` for that `h` (the same divisions, done once per
     /// distinct `h` instead of per sample).
-    a: f64,
-    b: f64,
+    fa: f64,
+    fb: f64,
 }
 
-impl LoopState {
-    fn new() -> Self {
+impl HotLoop {
+    fn new(s: &PidLoopSpec) -> Self {
         Self {
+            tap: SignalTap::of(s.signal),
+            setpoint: s.setpoint,
+            kp: s.kp,
+            ki: s.ki,
+            kd: s.kd,
+            tf: s.derivative_filter_s,
+            bias: s.bias_rad,
+            lo: s.output_min_rad,
+            hi: s.output_max_rad,
+            aw: match s.anti_windup {
+                AntiWindup::None => Aw::None,
+                AntiWindup::Clamping => Aw::Clamping,
+                AntiWindup::BackCalculation { tracking_time_s } => Aw::Back(tracking_time_s),
+            },
             integral: 0.0,
             derivative: 0.0,
             y_prev: 0.0,
             started: false,
             h_bits: f64::NAN.to_bits(),
-            a: 0.0,
-            b: 0.0,
+            fa: 0.0,
+            fb: 0.0,
         }
+    }
+
+    fn reset(&mut self) {
+        self.integral = 0.0;
+        self.derivative = 0.0;
+        self.y_prev = 0.0;
+        self.started = false;
+        self.h_bits = f64::NAN.to_bits();
+        self.fa = 0.0;
+        self.fb = 0.0;
+    }
+
+    /// One sample with step `h` (≥ 0): the output u, and the loop's internals into `out`.
+    #[inline(always)]
+    fn step(&mut self, h: f64, y: &[f64; Y_LEN], out: &mut LoopSample) -> f64 {
+        let meas = self.tap.read(y);
+        let e = self.setpoint - meas;
+        let p = self.kp * e;
+        if self.started {
+            let dy = meas - self.y_prev;
+            let denom = self.tf + h;
+            if denom > 0.0 {
+                if self.kd == 0.0 && self.derivative == 0.0 && dy.is_finite() {
+                    // No derivative gain and a zero filter state: the general update
+                    // (T_f/(T_f+h))·D − (kd/(T_f+h))·dy is D − kd·dy bit for bit (both
+                    // products are zeros with the signs of D and of kd·dy), without the
+                    // two divisions.
+                    self.derivative -= self.kd * dy;
+                } else {
+                    if h.to_bits() != self.h_bits {
+                        self.h_bits = h.to_bits();
+                        self.fa = self.tf / denom;
+                        self.fb = self.kd / denom;
+                    }
+                    self.derivative = self.fa * self.derivative - self.fb * dy;
+                }
+            }
+        } else {
+            self.started = true;
+            self.derivative = 0.0;
+        }
+        self.y_prev = meas;
+        let i = self.integral;
+        let d = self.derivative;
+        let v = self.bias + p + i + d;
+        let u = v.clamp(self.lo, self.hi);
+        let di = self.ki * h * e;
+        self.integral = match self.aw {
+            Aw::None => i + di,
+            Aw::Clamping => {
+                let pushing_out = (v > self.hi && di > 0.0) || (v < self.lo && di < 0.0);
+                if pushing_out {
+                    i
+                } else {
+                    i + di
+                }
+            }
+            Aw::Back(tt) => i + (di + h / tt * (u - v)),
+        };
+        out.measured = meas;
+        out.error = e;
+        out.p = p;
+        out.i = i;
+        out.d = d;
+        out.output = u;
+        u
     }
 }
 
@@ -91,13 +258,24 @@ impl LoopState {
 ///
 /// So a constant error e gives `I_n = n ki h e` at sample n (n = 0 first), and a ramp
 /// `y = c t` gives `D_n = −kd c (1 − a^n)`, `a = T_f/(T_f + h)`.
+///
+/// The demand of actuator k is `0 + u_a + u_b + …` over the loops driving it, in loop order
+/// (the order the outputs were always added in), actuators beyond [`MAX_ACTUATORS`] or
+/// driven by no loop get 0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pid {
     name: String,
     specs: Vec<PidLoopSpec>,
-    states: Vec<LoopState>,
+    hot: Vec<HotLoop>,
     samples: Vec<LoopSample>,
-    n_actuators: usize,
+    /// Each loop's output of the current sample (scratch, no allocation per step).
+    u: Vec<f64>,
+    /// The loops driving actuator k, in loop order (a loop listing k twice appears twice):
+    /// `act_loops[act_start[k]..act_start[k + 1]]`.
+    act_loops: Vec<u32>,
+    act_start: [u32; MAX_ACTUATORS + 1],
+    /// Entries of the demand (`n_actuators`, at most [`MAX_ACTUATORS`]).
+    n_out: usize,
 }
 
 impl Pid {
@@ -153,6 +331,13 @@ impl Pid {
                 ));
             }
         }
+        if u32::try_from(specs.len()).is_err() {
+            return Err(InvalidInput::new(
+                "loops",
+                specs.len(),
+                "fewer than 2^32 loops",
+            ));
+        }
         let samples = specs
             .iter()
             .map(|s| LoopSample {
@@ -161,12 +346,29 @@ impl Pid {
                 ..Default::default()
             })
             .collect();
+        let n_out = n_actuators.min(MAX_ACTUATORS);
+        let mut act_loops = Vec::new();
+        let mut act_start = [0u32; MAX_ACTUATORS + 1];
+        for k in 0..n_out {
+            for (l, s) in specs.iter().enumerate() {
+                for _ in s.targets.iter().filter(|&&t| t == k) {
+                    act_loops.push(l as u32);
+                }
+            }
+            act_start[k + 1] = act_loops.len() as u32;
+        }
+        for k in n_out..MAX_ACTUATORS {
+            act_start[k + 1] = act_start[k];
+        }
         Ok(Self {
             name: name.into(),
-            states: vec![LoopState::new(); specs.len()],
+            hot: specs.iter().map(HotLoop::new).collect(),
+            u: vec![0.0; specs.len()],
             specs,
             samples,
-            n_actuators,
+            act_loops,
+            act_start,
+            n_out,
         })
     }
 
@@ -182,80 +384,49 @@ impl Controller for Pid {
     }
 
     fn update(&mut self, t: f64, dt: f64, y: &Measurement) -> ActuatorDemand {
-        let mut demand = ActuatorDemand::zeros(self.n_actuators);
+        let mut demand = ActuatorDemand::zeros(self.n_out);
         self.update_into(t, dt, y, &mut demand);
         demand
     }
 
+    #[inline]
     fn update_into(&mut self, _t: f64, dt: f64, y: &Measurement, demand: &mut ActuatorDemand) {
-        *demand = ActuatorDemand::zeros(self.n_actuators);
         let h = dt.max(0.0);
-        for ((spec, st), out) in self
-            .specs
-            .iter()
-            .zip(self.states.iter_mut())
+        let yv = [
+            y.heave_m,
+            y.heave_vel_mps,
+            y.heave_acc_mps2,
+            y.pitch_rad,
+            y.pitch_rate_rad_s,
+            y.pitch_acc_rad_s2,
+            0.0,
+        ];
+        for ((l, s), u) in self
+            .hot
+            .iter_mut()
             .zip(self.samples.iter_mut())
+            .zip(self.u.iter_mut())
         {
-            let meas = y.signal(spec.signal);
-            let e = spec.setpoint - meas;
-            let p = spec.kp * e;
-            if st.started {
-                let dy = meas - st.y_prev;
-                let denom = spec.derivative_filter_s + h;
-                if denom > 0.0 {
-                    if spec.kd == 0.0 && st.derivative == 0.0 && dy.is_finite() {
-                        // No derivative gain and a zero filter state: the general update
-                        // (T_f/(T_f+h))·D − (kd/(T_f+h))·dy is D − kd·dy bit for bit (both
-                        // products are zeros with the signs of D and of kd·dy), without the
-                        // two divisions.
-                        st.derivative -= spec.kd * dy;
-                    } else {
-                        if h.to_bits() != st.h_bits {
-                            st.h_bits = h.to_bits();
-                            st.a = spec.derivative_filter_s / denom;
-                            st.b = spec.kd / denom;
-                        }
-                        st.derivative = st.a * st.derivative - st.b * dy;
-                    }
-                }
-            } else {
-                st.started = true;
-                st.derivative = 0.0;
-            }
-            st.y_prev = meas;
-            let i = st.integral;
-            let d = st.derivative;
-            let v = spec.bias_rad + p + i + d;
-            let u = v.clamp(spec.output_min_rad, spec.output_max_rad);
-            let di = spec.ki * h * e;
-            match spec.anti_windup {
-                AntiWindup::None => st.integral += di,
-                AntiWindup::Clamping => {
-                    let pushing_out = (v > spec.output_max_rad && di > 0.0)
-                        || (v < spec.output_min_rad && di < 0.0);
-                    if !pushing_out {
-                        st.integral += di;
-                    }
-                }
-                AntiWindup::BackCalculation { tracking_time_s } => {
-                    st.integral += di + h / tracking_time_s * (u - v);
-                }
-            }
-            for &k in &spec.targets {
-                demand.add(k, u);
-            }
-            out.measured = meas;
-            out.error = e;
-            out.p = p;
-            out.i = i;
-            out.d = d;
-            out.output = u;
+            *u = l.step(h, &yv, s);
         }
+        let mut angles = [0.0; MAX_ACTUATORS];
+        for (k, a) in angles.iter_mut().enumerate().take(self.n_out) {
+            let (lo, hi) = (self.act_start[k] as usize, self.act_start[k + 1] as usize);
+            let mut d = 0.0;
+            for &l in &self.act_loops[lo..hi] {
+                d += self.u[l as usize];
+            }
+            *a = d;
+        }
+        *demand = ActuatorDemand {
+            angles_rad: angles,
+            len: self.n_out,
+        };
     }
 
     fn reset(&mut self) {
-        for s in &mut self.states {
-            *s = LoopState::new();
+        for l in &mut self.hot {
+            l.reset();
         }
         for s in &mut self.samples {
             let (name, signal) = (std::mem::take(&mut s.name), std::mem::take(&mut s.signal));

@@ -349,6 +349,21 @@ impl LiftConstants {
         self.foil
     }
 
+    /// True when the two agree bit for bit in every field (then they give the same force
+    /// bits from the same angles).
+    pub fn same_bits(&self, other: &LiftConstants) -> bool {
+        let f = |x: f64, y: f64| x.to_bits() == y.to_bits();
+        self.foil == other.foil
+            && self.lifting == other.lifting
+            && self.include_orbital == other.include_orbital
+            && f(self.k, other.k)
+            && f(self.x_m, other.x_m)
+            && f(self.speed_mps, other.speed_mps)
+            && f(self.stall_rad, other.stall_rad)
+            && f(self.alpha0_rad, other.alpha0_rad)
+            && f(self.bias_rad, other.bias_rad)
+    }
+
     /// The motion- and wave-induced part of α_eff (0 for a tab; [`TFoil::induced_angle`]).
     #[inline]
     pub fn induced_angle(&self, inflow: &FoilInflow) -> f64 {

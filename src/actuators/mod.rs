@@ -539,6 +539,22 @@ impl ActuatorSet {
         (f3, f5)
     }
 
+    /// True when servos `i` and `j` agree bit for bit ([`Servo::same_bits`]). Panics if an
+    /// index is out of range.
+    pub fn servos_same_bits(&self, i: usize, j: usize) -> bool {
+        self.actuators[i].servo.same_bits(&self.actuators[j].servo)
+    }
+
+    /// Give servo `to` the whole state of servo `from` (what [`ActuatorSet::update_mean_one`]
+    /// would give `to` when the two agreed bit for bit before the step and got the same
+    /// command: the closed loop moves a port/starboard twin this way). Panics if an index is
+    /// out of range.
+    #[inline]
+    pub fn copy_servo(&mut self, from: usize, to: usize) {
+        let s = self.actuators[from].servo.clone();
+        self.actuators[to].servo = s;
+    }
+
     /// Actual angles into `out` (absolute, rad).
     pub fn angles_into(&self, out: &mut [f64]) {
         for (o, a) in out.iter_mut().zip(&self.actuators) {

@@ -160,4 +160,25 @@ impl Servo {
     pub fn limits(&self) -> &ServoLimits {
         &self.limits
     }
+
+    /// True when the two servos agree bit for bit in every field (limits, state and the
+    /// step cache): then the same command and step move both to the same state again.
+    pub fn same_bits(&self, other: &Servo) -> bool {
+        let (a, b) = (&self.limits, &other.limits);
+        let f = |x: f64, y: f64| x.to_bits() == y.to_bits();
+        f(a.min_rad, b.min_rad)
+            && f(a.max_rad, b.max_rad)
+            && f(a.rate_rad_s, b.rate_rad_s)
+            && f(a.time_constant_s, b.time_constant_s)
+            && f(a.bias_rad, b.bias_rad)
+            && f(self.angle_rad, other.angle_rad)
+            && f(self.prev_angle_rad, other.prev_angle_rad)
+            && f(self.last_dt, other.last_dt)
+            && f(self.command_rad, other.command_rad)
+            && self.at_angle_limit == other.at_angle_limit
+            && self.at_rate_limit == other.at_rate_limit
+            && f(self.cached_dt, other.cached_dt)
+            && f(self.cached_decay, other.cached_decay)
+            && f(self.cached_mean, other.cached_mean)
+    }
 }

@@ -343,7 +343,18 @@ pub struct ClosedLoop {
     used: Vec<usize>,
     /// Per actuator: its lift constants at this ρ and U.
     lift: [LiftConstants; MAX_ACTUATORS],
+    /// Whether `forces` forms the foils' hull inflow from the motions (some T-foil and
+    /// `FoilInduced::FromMotions`).
+    motion_inflow: bool,
+    /// Per actuator: an earlier actuator with bitwise the same servo, lift constants and
+    /// channels (its port/starboard twin), or `NO_TWIN`.
+    twin: [usize; MAX_ACTUATORS],
+    /// Per actuator: its servo has agreed bit for bit with its twin's at every step so far.
+    synced: [bool; MAX_ACTUATORS],
 }
+
+/// No twin.
+const NO_TWIN: usize = usize::MAX;
 
 impl ClosedLoop {
     /// A closed loop of `actuators` driven by `controller` at speed U in water of density ρ,
@@ -428,7 +439,41 @@ impl ClosedLoop {
             orbital_channel: [NO_CHANNEL; MAX_ACTUATORS],
             used: vec![OUT_HEAVE, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE],
             lift,
+            motion_inflow: false,
+            twin: [NO_TWIN; MAX_ACTUATORS],
+            synced: [false; MAX_ACTUATORS],
         })
+        .map(|mut h: Self| {
+            h.find_twins();
+            h
+        })
+    }
+
+    /// Set `motion_inflow`, `twin` and `synced` for the current induced-angle choice and
+    /// channels and the current servo states.
+    fn find_twins(&mut self) {
+        let acts = self.actuators.actuators();
+        let n = acts.len();
+        self.motion_inflow = self.induced == FoilInduced::FromMotions
+            && acts
+                .iter()
+                .any(|a| matches!(a.surface(), Surface::TFoil(_)));
+        self.twin = [NO_TWIN; MAX_ACTUATORS];
+        self.synced = [false; MAX_ACTUATORS];
+        for j in 0..n {
+            let twin = (0..j).find(|&i| {
+                self.twin[i] == NO_TWIN
+                    && self.lift[i].same_bits(&self.lift[j])
+                    && self.alpha_channel[i] == self.alpha_channel[j]
+                    && self.orbital_channel[i] == NO_CHANNEL
+                    && self.orbital_channel[j] == NO_CHANNEL
+                    && self.actuators.servos_same_bits(i, j)
+            });
+            if let Some(i) = twin {
+                self.twin[j] = i;
+                self.synced[j] = true;
+            }
+        }
     }
 
     /// Measure the heave and pitch accelerations for the controller (default true). They
@@ -492,75 +537,84 @@ impl LoopHook for ClosedLoop {
             }
         }
         // Only what the controller reads, and only when it reads it (the rest holds 0).
-        let y = &mut self.measurement;
-        y.t_s = t_s;
         let reads = self.controller.reads_measurement_at(t_s);
         let set = if reads {
             self.measured
         } else {
             SignalSet::NONE
         };
-        let get = |s: SignalSet, out: usize| if set.contains(s) { m.output(out) } else { 0.0 };
-        y.heave_m = get(SignalSet::HEAVE, OUT_HEAVE);
-        y.heave_vel_mps = get(SignalSet::HEAVE_VELOCITY, OUT_HEAVE_VEL);
-        y.heave_acc_mps2 = get(SignalSet::HEAVE_ACCELERATION, OUT_HEAVE_ACC);
-        y.pitch_rad = get(SignalSet::PITCH, OUT_PITCH);
-        y.pitch_rate_rad_s = get(SignalSet::PITCH_RATE, OUT_PITCH_RATE);
-        y.pitch_acc_rad_s2 = get(SignalSet::PITCH_ACCELERATION, OUT_PITCH_ACC);
+        let y = &mut self.measurement;
+        y.t_s = t_s;
+        y.heave_m = read_if(set, SignalSet::HEAVE, m, OUT_HEAVE);
+        y.heave_vel_mps = read_if(set, SignalSet::HEAVE_VELOCITY, m, OUT_HEAVE_VEL);
+        y.heave_acc_mps2 = read_if(set, SignalSet::HEAVE_ACCELERATION, m, OUT_HEAVE_ACC);
+        y.pitch_rad = read_if(set, SignalSet::PITCH, m, OUT_PITCH);
+        y.pitch_rate_rad_s = read_if(set, SignalSet::PITCH_RATE, m, OUT_PITCH_RATE);
+        y.pitch_acc_rad_s2 = read_if(set, SignalSet::PITCH_ACCELERATION, m, OUT_PITCH_ACC);
         self.actuators.angles_into(&mut y.actuator_angles_rad[..n]);
         self.controller
             .update_into(t_s, self.dt_s, y, &mut self.demand);
-        let inflow = match self.induced {
-            FoilInduced::FromMotions => {
-                // The same outputs at the same instant: reuse what the controller measured.
-                let y = &self.measurement;
-                let again = |s: SignalSet, v: f64, out: usize| {
-                    if set.contains(s) {
-                        v
-                    } else {
-                        m.output(out)
-                    }
-                };
-                FoilInflow {
-                    heave_vel_mps: again(SignalSet::HEAVE_VELOCITY, y.heave_vel_mps, OUT_HEAVE_VEL),
-                    pitch_rad: again(SignalSet::PITCH, y.pitch_rad, OUT_PITCH),
-                    pitch_rate_rad_s: again(
-                        SignalSet::PITCH_RATE,
-                        y.pitch_rate_rad_s,
-                        OUT_PITCH_RATE,
-                    ),
-                    orbital_w_mps: 0.0,
-                }
-            }
-            FoilInduced::Channel => FoilInflow::default(),
-        };
-        self.inflow = inflow;
+        // The foils' hull inflow (only when a foil takes its induced angle from the motions;
+        // a trim tab ignores it): the same outputs at the same instant, so what the
+        // controller measured is reused and only the rest is read.
+        if self.motion_inflow {
+            let y = &self.measurement;
+            self.inflow = FoilInflow {
+                heave_vel_mps: again(
+                    set,
+                    SignalSet::HEAVE_VELOCITY,
+                    y.heave_vel_mps,
+                    m,
+                    OUT_HEAVE_VEL,
+                ),
+                pitch_rad: again(set, SignalSet::PITCH, y.pitch_rad, m, OUT_PITCH),
+                pitch_rate_rad_s: again(
+                    set,
+                    SignalSet::PITCH_RATE,
+                    y.pitch_rate_rad_s,
+                    m,
+                    OUT_PITCH_RATE,
+                ),
+                orbital_w_mps: 0.0,
+            };
+        }
+        let inflow = self.inflow;
         // Per actuator: the servo moves from t_k to t_{k+1} with this command held, and the
-        // force uses its mean angle over the step.
+        // force uses its mean angle over the step. A twin (same servo, lift constants and
+        // channels as an earlier actuator, in the same state) given the same demand bits
+        // takes the earlier one's new state, mean angle and force: what its own update would
+        // give, bit for bit. The sum keeps the actuator order.
         let (mut f3, mut f5) = (0.0, 0.0);
         for i in 0..n {
-            let mean = self
-                .actuators
-                .update_mean_one(i, self.demand.get(i), self.dt_s);
-            self.angles_mean[i] = mean;
-            let c = &self.lift[i];
-            let induced = match self.induced {
-                FoilInduced::FromMotions => c.induced_angle(&inflow),
-                FoilInduced::Channel => {
-                    let w = self.orbital_channel[i];
-                    if w != NO_CHANNEL {
-                        self.orbital_w[i] = m.output(w);
+            let d = self.demand.get(i);
+            let p = self.twin[i];
+            if p != NO_TWIN && self.synced[i] && d.to_bits() == self.demand.get(p).to_bits() {
+                self.actuators.copy_servo(p, i);
+                self.angles_mean[i] = self.angles_mean[p];
+                self.forces[i] = self.forces[p];
+            } else {
+                self.synced[i] = false;
+                let mean = self.actuators.update_mean_one(i, d, self.dt_s);
+                self.angles_mean[i] = mean;
+                let c = &self.lift[i];
+                let induced = match self.induced {
+                    FoilInduced::FromMotions => c.induced_angle(&inflow),
+                    FoilInduced::Channel => {
+                        let w = self.orbital_channel[i];
+                        if w != NO_CHANNEL {
+                            self.orbital_w[i] = m.output(w);
+                        }
+                        match self.alpha_channel[i] {
+                            NO_CHANNEL => 0.0,
+                            ch => m.output(ch),
+                        }
                     }
-                    match self.alpha_channel[i] {
-                        NO_CHANNEL => 0.0,
-                        ch => m.output(ch),
-                    }
-                }
-            };
-            let f = c.force(mean, induced, LiftMode::ControlAndNonlinear);
+                };
+                self.forces[i] = c.force(mean, induced, LiftMode::ControlAndNonlinear);
+            }
+            let f = &self.forces[i];
             f3 += f.force_n;
             f5 += f.moment_nm;
-            self.forces[i] = f;
         }
         *u = [f3, f5];
     }
@@ -668,6 +722,7 @@ impl LoopHook for ClosedLoop {
             }
         }
         self.used = used.clone();
+        self.find_twins();
         Ok(used)
     }
 
@@ -750,6 +805,26 @@ impl LoopHook for ClosedLoop {
             s.wave_cg_m = waves(&self.elevation[1]);
             s.wave_stern_m = waves(&self.elevation[2]);
         }
+    }
+}
+
+/// Output `out` if `s` is in `set`, else 0.
+#[inline(always)]
+fn read_if(set: SignalSet, s: SignalSet, m: &Measure<'_>, out: usize) -> f64 {
+    if set.contains(s) {
+        m.output(out)
+    } else {
+        0.0
+    }
+}
+
+/// `v` (already read) if `s` is in `set`, else output `out`.
+#[inline(always)]
+fn again(set: SignalSet, s: SignalSet, v: f64, m: &Measure<'_>, out: usize) -> f64 {
+    if set.contains(s) {
+        v
+    } else {
+        m.output(out)
     }
 }
 

@@ -199,7 +199,7 @@ impl WfFilter {
 /// coefficients for all): lane l gives bitwise what a [`WfFilter`] fed with lane l's samples
 /// gives (the same operations in the same order, per lane), in about half the instructions
 /// (the lanes pair up in vector registers).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct WfFilterLanes<const LANES: usize> {
     /// Per section: `b0, b1, b2, a1, a2` of its biquad.
     coef: [[f64; 5]; 4],
@@ -219,7 +219,7 @@ impl<const LANES: usize> WfFilterLanes<LANES> {
     }
 
     /// Filter one sample per lane (as [`WfFilter::step`] per lane).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn step(&mut self, a: [f64; LANES]) -> [f64; LANES] {
         let mut x = a;
         for ((c, s1), s2) in self.coef.iter().zip(&mut self.s1).zip(&mut self.s2) {

@@ -51,7 +51,7 @@ pub use comfort::{
 };
 
 use crate::actuators::{ActuatorInfo, ActuatorKind};
-use crate::sim::{Observer, ObserverError, Sample, SampleDetail};
+use crate::sim::{ActuatorSample, Observer, ObserverError, Sample, SampleDetail};
 
 /// Settings of a [`MetricsAccumulator`].
 #[derive(Debug, Clone, PartialEq)]
@@ -87,7 +87,7 @@ const ACCEL_LANES: usize = 4;
 
 /// Running sums of the three vertical-acceleration channels (bow, CG, stern), as arrays over
 /// the channels: per channel exactly the sums one channel on its own would form.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct AccelChannels {
     sum_sq: [f64; ACCEL_LANES],
     sum_abs: [f64; ACCEL_LANES],
@@ -113,7 +113,7 @@ impl AccelChannels {
     }
 
     /// The Wf filter always runs (through the warm-up too); the sums only when `record`.
-    #[inline]
+    #[inline(always)]
     fn add(&mut self, a: [f64; ACCEL_LANES], record: bool) {
         let aw = self.wf.step(a);
         if record {
@@ -167,7 +167,7 @@ impl ActuatorChannel {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn add(
         &mut self,
         command_rad: f64,
@@ -187,37 +187,245 @@ impl ActuatorChannel {
     }
 }
 
-/// Streaming accumulator of the run statistics: feed it every step (as an [`Observer`] or
-/// through [`MetricsAccumulator::add_motion`] and [`MetricsAccumulator::add_actuator`]), read
-/// [`MetricsAccumulator::summary`] at the end.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MetricsAccumulator {
-    config: MetricsConfig,
+/// Actuator channels per [`ActuatorGroup`] (their sums fill vector registers).
+const ACTUATOR_LANES: usize = 4;
+
+/// The running sums of [`ACTUATOR_LANES`] actuator channels as arrays over the channels
+/// (struct of arrays; lanes beyond the configured channels are padding): lane l takes exactly
+/// the updates [`ActuatorChannel::add`] makes, in the same order.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct ActuatorGroup {
+    at_angle: [u64; ACTUATOR_LANES],
+    entries: [u64; ACTUATOR_LANES],
+    was_at_angle: [bool; ACTUATOR_LANES],
+    at_rate: [u64; ACTUATOR_LANES],
+    peak_cmd: [f64; ACTUATOR_LANES],
+    sum_excess_sq: [f64; ACTUATOR_LANES],
+    sum_dev_sq: [f64; ACTUATOR_LANES],
+    min_rad: [f64; ACTUATOR_LANES],
+    max_rad: [f64; ACTUATOR_LANES],
+    bias_rad: [f64; ACTUATOR_LANES],
+}
+
+impl ActuatorGroup {
+    /// Groups for `channels`, in order (the last one padded).
+    fn for_channels(channels: &[ActuatorChannel]) -> Vec<Self> {
+        channels
+            .chunks(ACTUATOR_LANES)
+            .map(|c| {
+                let mut g = Self::default();
+                for (l, ch) in c.iter().enumerate() {
+                    g.set(l, ch);
+                }
+                g
+            })
+            .collect()
+    }
+
+    /// Lane `l` as one channel.
+    fn get(&self, l: usize) -> ActuatorChannel {
+        ActuatorChannel {
+            at_angle: self.at_angle[l],
+            entries: self.entries[l],
+            was_at_angle: self.was_at_angle[l],
+            at_rate: self.at_rate[l],
+            peak_cmd: self.peak_cmd[l],
+            sum_excess_sq: self.sum_excess_sq[l],
+            sum_dev_sq: self.sum_dev_sq[l],
+            min_rad: self.min_rad[l],
+            max_rad: self.max_rad[l],
+            bias_rad: self.bias_rad[l],
+        }
+    }
+
+    fn set(&mut self, l: usize, ch: &ActuatorChannel) {
+        self.at_angle[l] = ch.at_angle;
+        self.entries[l] = ch.entries;
+        self.was_at_angle[l] = ch.was_at_angle;
+        self.at_rate[l] = ch.at_rate;
+        self.peak_cmd[l] = ch.peak_cmd;
+        self.sum_excess_sq[l] = ch.sum_excess_sq;
+        self.sum_dev_sq[l] = ch.sum_dev_sq;
+        self.min_rad[l] = ch.min_rad;
+        self.max_rad[l] = ch.max_rad;
+        self.bias_rad[l] = ch.bias_rad;
+    }
+
+    /// One step of lane `l` only ([`ActuatorChannel::add`]).
+    fn add_lane(
+        &mut self,
+        l: usize,
+        command_rad: f64,
+        actual_rad: f64,
+        at_angle_limit: bool,
+        at_rate_limit: bool,
+    ) {
+        let mut ch = self.get(l);
+        ch.add(command_rad, actual_rad, at_angle_limit, at_rate_limit);
+        self.set(l, &ch);
+    }
+
+    /// One step of every lane: per lane the operations of [`ActuatorChannel::add`].
+    #[inline(always)]
+    fn add(&mut self, e: &ActuatorRow) {
+        for l in 0..ACTUATOR_LANES {
+            let (command_rad, actual_rad) = (e.command_rad[l], e.actual_rad[l]);
+            let at_angle_limit = e.at_angle_limit[l];
+            self.at_angle[l] += u64::from(at_angle_limit);
+            self.entries[l] += u64::from(at_angle_limit && !self.was_at_angle[l]);
+            self.was_at_angle[l] = at_angle_limit;
+            self.at_rate[l] += u64::from(e.at_rate_limit[l]);
+            self.peak_cmd[l] = self.peak_cmd[l].max(command_rad.abs());
+            let excess =
+                (command_rad - self.max_rad[l]).max(0.0) + (self.min_rad[l] - command_rad).max(0.0);
+            self.sum_excess_sq[l] += excess * excess;
+            let dev = actual_rad - self.bias_rad[l];
+            self.sum_dev_sq[l] += dev * dev;
+        }
+    }
+}
+
+/// Steps a [`MetricsAccumulator`] buffers before it runs its sums over them in one pass.
+pub const BLOCK_STEPS: usize = 64;
+
+/// The motion sums of a run (everything but the actuators): a `Copy` value, so a block pass
+/// works on a local copy the compiler keeps in registers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MotionSums {
     n: u64,
     t_first: f64,
     t_last: f64,
     sum_heave_sq: f64,
     sum_pitch_sq: f64,
     accel: AccelChannels,
-    actuators: Vec<ActuatorChannel>,
+    /// The last step added was at or after the warm-up.
     recording: bool,
 }
 
-impl MetricsAccumulator {
-    /// A fresh accumulator.
-    pub fn new(config: MetricsConfig) -> Self {
-        let dt = config.dt_s;
-        let actuators = config.actuators.iter().map(ActuatorChannel::new).collect();
+impl MotionSums {
+    fn new(dt: f64) -> Self {
         Self {
-            config,
             n: 0,
             t_first: 0.0,
             t_last: 0.0,
             sum_heave_sq: 0.0,
             sum_pitch_sq: 0.0,
             accel: AccelChannels::new(dt),
-            actuators,
             recording: false,
+        }
+    }
+
+    /// One step (`accel`: bow, CG, stern, 0): the Wf filter always, the sums from
+    /// `start_time_s` on.
+    #[inline(always)]
+    fn add(
+        &mut self,
+        start_time_s: f64,
+        t_s: f64,
+        heave_m: f64,
+        pitch_rad: f64,
+        accel: [f64; ACCEL_LANES],
+    ) {
+        self.recording = t_s >= start_time_s;
+        let rec = self.recording;
+        self.accel.add(accel, rec);
+        if !rec {
+            return;
+        }
+        if self.n == 0 {
+            self.t_first = t_s;
+        }
+        self.t_last = t_s;
+        self.n += 1;
+        self.sum_heave_sq += heave_m * heave_m;
+        self.sum_pitch_sq += pitch_rad * pitch_rad;
+    }
+}
+
+/// One buffered step's motion (one cache line).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct MotionRow {
+    t_s: f64,
+    heave_m: f64,
+    pitch_rad: f64,
+    /// How many actuator entries the step carries (at most the channels).
+    n_actuators: usize,
+    accel: [f64; ACCEL_LANES],
+}
+
+/// One buffered step's entries of one [`ActuatorGroup`].
+#[derive(Debug, Clone, Copy, Default)]
+struct ActuatorRow {
+    command_rad: [f64; ACTUATOR_LANES],
+    actual_rad: [f64; ACTUATOR_LANES],
+    at_angle_limit: [bool; ACTUATOR_LANES],
+    at_rate_limit: [bool; ACTUATOR_LANES],
+}
+
+/// Steps recorded but not yet in the sums, step-major: a step's motion in one row, its
+/// actuator entries next to each other (`groups` rows per step).
+#[derive(Debug, Clone)]
+struct Pending {
+    len: usize,
+    channels: usize,
+    groups: usize,
+    motion: [MotionRow; BLOCK_STEPS],
+    actuators: Vec<ActuatorRow>,
+}
+
+impl Pending {
+    fn new(channels: usize) -> Self {
+        let groups = channels.div_ceil(ACTUATOR_LANES);
+        Self {
+            len: 0,
+            channels,
+            groups,
+            motion: [MotionRow::default(); BLOCK_STEPS],
+            actuators: vec![ActuatorRow::default(); groups * BLOCK_STEPS],
+        }
+    }
+}
+
+/// Streaming accumulator of the run statistics: feed it every step (as an [`Observer`] or
+/// through [`MetricsAccumulator::add_motion`] and [`MetricsAccumulator::add_actuator`]), read
+/// [`MetricsAccumulator::summary`] at the end.
+///
+/// Steps fed as samples are buffered ([`BLOCK_STEPS`] of them) and run through the filters
+/// and sums in one pass per block, on copies of the running sums held in registers: per
+/// sum exactly the additions in exactly the order a step-by-step update performs, so the
+/// result is bitwise that of feeding one step at a time (and of any other block boundary:
+/// [`MetricsAccumulator::flush`]). [`MetricsAccumulator::summary`] and
+/// [`MetricsAccumulator::samples`] include the buffered steps.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    config: MetricsConfig,
+    motion: MotionSums,
+    /// The actuator channels in groups (channel i: lane i % 4 of group i / 4).
+    actuators: Vec<ActuatorGroup>,
+    pending: Box<Pending>,
+}
+
+impl PartialEq for MetricsAccumulator {
+    /// Equal statistics (buffered steps included) and settings.
+    fn eq(&self, other: &Self) -> bool {
+        let (a, b) = (self.flushed(), other.flushed());
+        a.config == b.config && a.motion == b.motion && a.actuators == b.actuators
+    }
+}
+
+impl MetricsAccumulator {
+    /// A fresh accumulator.
+    pub fn new(config: MetricsConfig) -> Self {
+        let dt = config.dt_s;
+        let channels: Vec<ActuatorChannel> =
+            config.actuators.iter().map(ActuatorChannel::new).collect();
+        let pending = Box::new(Pending::new(channels.len()));
+        Self {
+            config,
+            motion: MotionSums::new(dt),
+            actuators: ActuatorGroup::for_channels(&channels),
+            pending,
         }
     }
 
@@ -234,20 +442,8 @@ impl MetricsAccumulator {
         accel_cg_mps2: f64,
         accel_stern_mps2: f64,
     ) {
-        self.recording = t_s >= self.config.start_time_s;
-        let rec = self.recording;
-        self.accel
-            .add([accel_bow_mps2, accel_cg_mps2, accel_stern_mps2, 0.0], rec);
-        if !rec {
-            return;
-        }
-        if self.n == 0 {
-            self.t_first = t_s;
-        }
-        self.t_last = t_s;
-        self.n += 1;
-        self.sum_heave_sq += heave_m * heave_m;
-        self.sum_pitch_sq += pitch_rad * pitch_rad;
+        let accel = [accel_bow_mps2, accel_cg_mps2, accel_stern_mps2, 0.0];
+        self.push(t_s, heave_m, pitch_rad, accel, &[]);
     }
 
     /// Record actuator `i` at the step last passed to `add_motion`: absolute command and actual
@@ -261,27 +457,112 @@ impl MetricsAccumulator {
         at_angle_limit: bool,
         at_rate_limit: bool,
     ) {
-        if !self.recording {
+        // In order after the buffered steps (the last one is the step this belongs to).
+        self.flush();
+        if !self.motion.recording {
             return;
         }
-        if let Some(ch) = self.actuators.get_mut(i) {
-            ch.add(command_rad, actual_rad, at_angle_limit, at_rate_limit);
+        if i < self.pending.channels {
+            self.actuators[i / ACTUATOR_LANES].add_lane(
+                i % ACTUATOR_LANES,
+                command_rad,
+                actual_rad,
+                at_angle_limit,
+                at_rate_limit,
+            );
+        }
+    }
+
+    /// Buffer one step (the actuators beyond the configured ones are ignored); a full buffer
+    /// is run through the sums.
+    #[inline]
+    fn push(
+        &mut self,
+        t_s: f64,
+        heave_m: f64,
+        pitch_rad: f64,
+        accel: [f64; ACCEL_LANES],
+        actuators: &[ActuatorSample],
+    ) {
+        let p = &mut *self.pending;
+        // < BLOCK_STEPS: a full buffer is run at once (below).
+        let r = p.len;
+        let n = actuators.len().min(p.channels);
+        p.motion[r] = MotionRow {
+            t_s,
+            heave_m,
+            pitch_rad,
+            n_actuators: n,
+            accel,
+        };
+        let o = r * p.groups;
+        for (dst, a) in p.actuators[o..o + p.groups]
+            .iter_mut()
+            .zip(actuators[..n].chunks(ACTUATOR_LANES))
+        {
+            for (l, a) in a.iter().enumerate() {
+                dst.command_rad[l] = a.command_rad;
+                dst.actual_rad[l] = a.actual_rad;
+                dst.at_angle_limit[l] = a.at_angle_limit;
+                dst.at_rate_limit[l] = a.at_rate_limit;
+            }
+        }
+        p.len = r + 1;
+        if p.len == BLOCK_STEPS {
+            self.flush();
+        }
+    }
+
+    /// Run the buffered steps through the sums now (the statistics do not depend on when:
+    /// the steps are added in order either way). [`Observer::finish`] calls it.
+    pub fn flush(&mut self) {
+        let len = self.pending.len;
+        if len == 0 {
+            return;
+        }
+        run_block(
+            self.config.start_time_s,
+            &self.pending,
+            &mut self.motion,
+            &mut self.actuators,
+        );
+        self.pending.len = 0;
+    }
+
+    /// This accumulator with no step buffered (a copy only when some are).
+    fn flushed(&self) -> std::borrow::Cow<'_, Self> {
+        if self.pending.len == 0 {
+            std::borrow::Cow::Borrowed(self)
+        } else {
+            let mut m = self.clone();
+            m.flush();
+            std::borrow::Cow::Owned(m)
         }
     }
 
     /// Number of recorded steps.
     pub fn samples(&self) -> u64 {
-        self.n
+        self.flushed().motion.n
     }
 
     /// The summary so far (all zeros before the first recorded step; never NaN).
     pub fn summary(&self) -> Metrics {
-        let n = self.n.max(1) as f64;
+        self.flushed().summary_of_sums()
+    }
+
+    /// Actuator channel `i` (< the configured channels).
+    fn channel(&self, i: usize) -> ActuatorChannel {
+        self.actuators[i / ACTUATOR_LANES].get(i % ACTUATOR_LANES)
+    }
+
+    /// The summary of the sums (the buffered steps not included).
+    fn summary_of_sums(&self) -> Metrics {
+        let n = self.motion.n.max(1) as f64;
         let g = self.config.g;
-        let duration = self.n as f64 * self.config.dt_s;
+        let duration = self.motion.n as f64 * self.config.dt_s;
         let rms = |s: f64| (s / n).sqrt();
         let point = |l: usize| {
-            let (sum_sq, sum_abs, up_crossings, sum_aw_sq) = self.accel.channel(l);
+            let (sum_sq, sum_abs, up_crossings, sum_aw_sq) = self.motion.accel.channel(l);
             let mean_abs = sum_abs / n;
             let omega = if duration > 0.0 {
                 std::f64::consts::TAU * up_crossings as f64 / duration
@@ -299,7 +580,8 @@ impl MetricsAccumulator {
             .config
             .actuators
             .iter()
-            .zip(&self.actuators)
+            .enumerate()
+            .map(|(i, info)| (info, self.channel(i)))
             .map(|(info, ch)| ActuatorMetrics {
                 name: info.name.clone(),
                 kind: info.kind,
@@ -333,9 +615,9 @@ impl MetricsAccumulator {
         };
         Metrics {
             duration_s: duration,
-            samples: self.n,
-            heave_rms_m: rms(self.sum_heave_sq),
-            pitch_rms_deg: rms(self.sum_pitch_sq).to_degrees(),
+            samples: self.motion.n,
+            heave_rms_m: rms(self.motion.sum_heave_sq),
+            pitch_rms_deg: rms(self.motion.sum_pitch_sq).to_degrees(),
             accel_bow_rms_mps2: bow.0,
             accel_cg_rms_mps2: cg.0,
             accel_stern_rms_mps2: stern.0,
@@ -376,25 +658,136 @@ impl Observer for MetricsAccumulator {
 
     #[inline]
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
-        self.add_motion(
-            s.t_s,
-            s.heave_m,
-            s.pitch_rad,
-            s.accel_bow_mps2,
-            s.accel_cg_mps2,
-            s.accel_stern_mps2,
-        );
-        if self.recording {
-            for (ch, a) in self.actuators.iter_mut().zip(&s.actuators) {
-                ch.add(
-                    a.command_rad,
-                    a.actual_rad,
-                    a.at_angle_limit,
-                    a.at_rate_limit,
-                );
+        let accel = [s.accel_bow_mps2, s.accel_cg_mps2, s.accel_stern_mps2, 0.0];
+        self.push(s.t_s, s.heave_m, s.pitch_rad, accel, &s.actuators);
+        Ok(())
+    }
+
+    fn finish(&mut self, _failure: Option<&str>) -> Result<(), ObserverError> {
+        self.flush();
+        Ok(())
+    }
+}
+
+/// Run the `pending` steps through the sums, in order: per step the motion update, then (at
+/// or after the warm-up) its actuator entries: every sum sees exactly its per-step additions
+/// in step order (the motion and the channels do not depend on each other).
+fn run_block(
+    start_time_s: f64,
+    pending: &Pending,
+    motion: &mut MotionSums,
+    actuators: &mut [ActuatorGroup],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { run_block_avx2(start_time_s, pending, motion, actuators) };
+            return;
+        }
+    }
+    run_block_any(start_time_s, pending, motion, actuators);
+}
+
+/// [`run_block_any`] compiled for AVX2 (four lanes in one register). Plain IEEE multiplies
+/// and adds in both (no fused multiply-add): the same bits as the baseline build.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_block_avx2(
+    start_time_s: f64,
+    pending: &Pending,
+    motion: &mut MotionSums,
+    actuators: &mut [ActuatorGroup],
+) {
+    run_block_any(start_time_s, pending, motion, actuators);
+}
+
+/// Up to two actuator groups (eight channels, as many as an actuator set holds) in one pass
+/// with the motion, on local copies held in registers; more in a second pass.
+#[inline(always)]
+fn run_block_any(
+    start_time_s: f64,
+    pending: &Pending,
+    motion: &mut MotionSums,
+    actuators: &mut [ActuatorGroup],
+) {
+    match actuators {
+        [] => {
+            run_rows::<0>(start_time_s, pending, motion, &mut []);
+        }
+        [a] => {
+            let mut g = [*a];
+            run_rows(start_time_s, pending, motion, &mut g);
+            *a = g[0];
+        }
+        [a, b] => {
+            let mut g = [*a, *b];
+            run_rows(start_time_s, pending, motion, &mut g);
+            [*a, *b] = g;
+        }
+        _ => {
+            let recorded = run_rows::<0>(start_time_s, pending, motion, &mut []);
+            for (k, group) in actuators.iter_mut().enumerate() {
+                for (r, row) in pending.motion[..pending.len].iter().enumerate() {
+                    if recorded[r] {
+                        add_entries(
+                            k,
+                            row.n_actuators,
+                            pending.channels,
+                            &pending.actuators[r * pending.groups + k],
+                            group,
+                        );
+                    }
+                }
             }
         }
-        Ok(())
+    }
+}
+
+/// The pending steps through the motion sums and `G` actuator groups (the first `G` of the
+/// pending rows' groups); returns which steps were recorded (at or after the warm-up).
+#[inline(always)]
+fn run_rows<const G: usize>(
+    start_time_s: f64,
+    pending: &Pending,
+    motion: &mut MotionSums,
+    groups: &mut [ActuatorGroup; G],
+) -> [bool; BLOCK_STEPS] {
+    let len = pending.len.min(BLOCK_STEPS);
+    let stride = pending.groups;
+    let mut recorded = [false; BLOCK_STEPS];
+    let mut m = *motion;
+    for (r, row) in pending.motion[..len].iter().enumerate() {
+        m.add(start_time_s, row.t_s, row.heave_m, row.pitch_rad, row.accel);
+        recorded[r] = m.recording;
+        if G > 0 && m.recording {
+            let entries = &pending.actuators[r * stride..r * stride + G];
+            for (k, (g, e)) in groups.iter_mut().zip(entries).enumerate() {
+                add_entries(k, row.n_actuators, pending.channels, e, g);
+            }
+        }
+    }
+    *motion = m;
+    recorded
+}
+
+/// Group `k`'s entries of one step that carries `n` actuator entries (of `channels`): all
+/// lanes at once when the step carries every channel, else lane by lane the ones it has.
+#[inline(always)]
+fn add_entries(k: usize, n: usize, channels: usize, e: &ActuatorRow, g: &mut ActuatorGroup) {
+    if n == channels {
+        g.add(e);
+    } else {
+        let lanes = n.saturating_sub(k * ACTUATOR_LANES).min(ACTUATOR_LANES);
+        for l in 0..lanes {
+            g.add_lane(
+                l,
+                e.command_rad[l],
+                e.actual_rad[l],
+                e.at_angle_limit[l],
+                e.at_rate_limit[l],
+            );
+        }
     }
 }
 

@@ -460,6 +460,11 @@ impl Simulation {
         let mut tracked = hook.prepare(&mut self.stepper, detail)?;
         tracked.extend(motion_outputs(detail));
         self.stepper.track_outputs(&tracked);
+        let points = PointAccelerations {
+            bow_x_m: self.point_bow_x,
+            cg_x_m: self.point_cg_x,
+            stern_x_m: self.point_stern_x,
+        };
         // Steps until the next recorded one (a countdown: no division per step).
         let mut until_record = 0u64;
         // Steps until the next pitch check (after steps 9, 19, 29, ...).
@@ -484,13 +489,25 @@ impl Simulation {
             if record {
                 // The motion outputs with the force now held (accelerations see it through
                 // D u); the point outputs follow from rigid-body kinematics.
+                sample.step = k;
+                sample.t_s = t;
                 match detail {
-                    SampleDetail::Step => {
-                        sample.step = k;
-                        sample.t_s = t;
+                    SampleDetail::Step => {}
+                    SampleDetail::HeavePitch => {
+                        sample.heave_m = self.stepper.output(OUT_HEAVE, &u);
+                        sample.pitch_rad = self.stepper.output(OUT_PITCH, &u);
+                        hook.fill_sample_motion(&mut sample);
                     }
-                    SampleDetail::HeavePitch | SampleDetail::Metrics | SampleDetail::Motion => {
-                        for &j in motion_outputs(detail) {
+                    SampleDetail::Metrics => {
+                        sample.heave_m = self.stepper.output(OUT_HEAVE, &u);
+                        sample.pitch_rad = self.stepper.output(OUT_PITCH, &u);
+                        let heave_acc = self.stepper.output(OUT_HEAVE_ACC, &u);
+                        let pitch_acc = self.stepper.output(OUT_PITCH_ACC, &u);
+                        points.fill(&mut sample, heave_acc, pitch_acc);
+                        hook.fill_sample_motion(&mut sample);
+                    }
+                    SampleDetail::Motion => {
+                        for &j in &MOTION_OUTPUTS {
                             self.y[j] = self.stepper.output(j, &u);
                         }
                         self.fill_motion(&mut sample, k, t);
@@ -556,23 +573,46 @@ impl Simulation {
     #[inline]
     fn fill_motion(&self, s: &mut Sample, k: u64, t: f64) {
         let y = &self.y;
-        let acc_at = |x: Option<f64>| x.map_or(0.0, |x| y[OUT_HEAVE_ACC] - x * y[OUT_PITCH_ACC]);
         s.step = k;
         s.t_s = t;
         s.heave_m = y[OUT_HEAVE];
         s.heave_vel_mps = y[OUT_HEAVE_VEL];
-        s.heave_acc_mps2 = y[OUT_HEAVE_ACC];
         s.pitch_rad = y[OUT_PITCH];
         s.pitch_rate_rad_s = y[OUT_PITCH_RATE];
-        s.pitch_acc_rad_s2 = y[OUT_PITCH_ACC];
-        s.accel_bow_mps2 = acc_at(self.point_bow_x);
-        // Without a `cg` point the origin (LCG) is used.
-        s.accel_cg_mps2 = if self.point_cg_x.is_some() {
-            acc_at(self.point_cg_x)
-        } else {
-            y[OUT_HEAVE_ACC]
+        let points = PointAccelerations {
+            bow_x_m: self.point_bow_x,
+            cg_x_m: self.point_cg_x,
+            stern_x_m: self.point_stern_x,
         };
-        s.accel_stern_mps2 = acc_at(self.point_stern_x);
+        points.fill(s, y[OUT_HEAVE_ACC], y[OUT_PITCH_ACC]);
+    }
+}
+
+/// The plant's `bow`, `cg` and `stern` points \[m\] (None: no such point), for the
+/// rigid-body vertical accelerations of a sample.
+#[derive(Debug, Clone, Copy)]
+struct PointAccelerations {
+    bow_x_m: Option<f64>,
+    cg_x_m: Option<f64>,
+    stern_x_m: Option<f64>,
+}
+
+impl PointAccelerations {
+    /// The heave and pitch accelerations and the vertical accelerations `η̈3 − x η̈5` at
+    /// the points (0 without the point; at the CG the heave acceleration without a `cg`
+    /// point: the origin is the LCG).
+    #[inline(always)]
+    fn fill(&self, s: &mut Sample, heave_acc: f64, pitch_acc: f64) {
+        let acc_at = |x: Option<f64>| x.map_or(0.0, |x| heave_acc - x * pitch_acc);
+        s.heave_acc_mps2 = heave_acc;
+        s.pitch_acc_rad_s2 = pitch_acc;
+        s.accel_bow_mps2 = acc_at(self.bow_x_m);
+        s.accel_cg_mps2 = if self.cg_x_m.is_some() {
+            acc_at(self.cg_x_m)
+        } else {
+            heave_acc
+        };
+        s.accel_stern_mps2 = acc_at(self.stern_x_m);
     }
 }
 

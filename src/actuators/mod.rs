@@ -545,14 +545,19 @@ impl ActuatorSet {
         self.actuators[i].servo.same_bits(&self.actuators[j].servo)
     }
 
-    /// Give servo `to` the whole state of servo `from` (what [`ActuatorSet::update_mean_one`]
-    /// would give `to` when the two agreed bit for bit before the step and got the same
-    /// command: the closed loop moves a port/starboard twin this way). Panics if an index is
-    /// out of range.
+    /// [`ActuatorSet::update_mean_one`] for servo `i`, and servo `j > i` given the resulting
+    /// state: what its own update would give when the two agreed bit for bit
+    /// ([`ActuatorSet::servos_same_bits`]) before the step and `j` got the same demand (the
+    /// closed loop moves a port/starboard twin this way). Returns the mean angle of both.
+    /// Panics unless `i < j < len`.
     #[inline]
-    pub fn copy_servo(&mut self, from: usize, to: usize) {
-        let s = self.actuators[from].servo.clone();
-        self.actuators[to].servo = s;
+    pub fn update_mean_pair(&mut self, i: usize, j: usize, demand_rad: f64, dt: f64) -> f64 {
+        let (lo, hi) = self.actuators.split_at_mut(j);
+        let a = &mut lo[i].servo;
+        let bias = a.limits().bias_rad;
+        let mean = a.update_mean(bias + demand_rad, dt);
+        hi[0].servo.copy_state_from(a);
+        mean
     }
 
     /// Actual angles into `out` (absolute, rad).

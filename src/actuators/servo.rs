@@ -67,7 +67,7 @@ impl Servo {
     }
 
     /// Advance one step of `dt` \[s\] with absolute command `command_rad` held.
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, command_rad: f64, dt: f64) {
         // Non-finite commands are treated as "hold the bias" rather than poisoning the state.
         let cmd = if command_rad.is_finite() {
@@ -110,7 +110,7 @@ impl Servo {
     /// to the angle, held at this value over the step, has the exact impulse of the continuous
     /// servo path in the unsaturated case (second order in h otherwise), and the command acts
     /// within the step it is given in.
-    #[inline]
+    #[inline(always)]
     pub fn update_mean(&mut self, command_rad: f64, dt: f64) -> f64 {
         let start = self.angle_rad;
         self.update(command_rad, dt);
@@ -159,6 +159,21 @@ impl Servo {
     /// The limits.
     pub fn limits(&self) -> &ServoLimits {
         &self.limits
+    }
+
+    /// Take the whole state of `other` (same limits assumed: the closed loop's twins), field by
+    /// field.
+    #[inline(always)]
+    pub fn copy_state_from(&mut self, other: &Servo) {
+        self.angle_rad = other.angle_rad;
+        self.prev_angle_rad = other.prev_angle_rad;
+        self.last_dt = other.last_dt;
+        self.command_rad = other.command_rad;
+        self.at_angle_limit = other.at_angle_limit;
+        self.at_rate_limit = other.at_rate_limit;
+        self.cached_dt = other.cached_dt;
+        self.cached_decay = other.cached_decay;
+        self.cached_mean = other.cached_mean;
     }
 
     /// True when the two servos agree bit for bit in every field (limits, state and the

@@ -450,9 +450,10 @@ impl<C: Controller + ?Sized> Controller for Sampled<C> {
                 Some(last) => t - last,
                 None => self.period_s,
             };
-            // The inner demand goes to the hold first, then out (one copy, as before).
-            self.inner.update_into(t, h, y, &mut self.held);
-            *out = self.held;
+            // The demand goes to `out` first (what the loop reads next), the hold's copy is
+            // off that path.
+            self.inner.update_into(t, h, y, out);
+            self.held = *out;
             self.last_t = Some(t);
             self.samples += 1;
             // Next sample instant strictly after t: floor(q) + 1 with q = (t + tol)/T_s. The

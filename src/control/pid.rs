@@ -1,10 +1,9 @@
 //! Discrete PID loops with a filtered derivative and anti-windup.
 //!
 //! The hot state of every loop (its constants and its integrator, filter and previous
-//! measurement) is one compact record in a contiguous vector, the measured signal is read
-//! without a branch on its kind (`y[a] − x y[b]`, see [`SignalTap`]), and the per-actuator
-//! sums follow a flat list of loop indices formed once: no per-step zeroing, matching on
-//! signal kinds, or scattered adds into the demand.
+//! measurement) is one compact record in a contiguous vector, and the per-actuator sums
+//! follow a flat list of loop indices formed once: no per-step zeroing of the demand or
+//! scattered read-modify-write adds into it.
 
 use super::{ActuatorDemand, Controller, Measurement, Signal, SignalSet};
 use crate::actuators::MAX_ACTUATORS;
@@ -56,65 +55,6 @@ pub struct PidLoopSpec {
     pub output_max_rad: f64,
 }
 
-/// Slots of the measurement vector a loop reads (`Measurement` fields in a fixed order and a
-/// constant zero).
-const Y_HEAVE: u8 = 0;
-const Y_HEAVE_VEL: u8 = 1;
-const Y_HEAVE_ACC: u8 = 2;
-const Y_PITCH: u8 = 3;
-const Y_PITCH_RATE: u8 = 4;
-const Y_PITCH_ACC: u8 = 5;
-const Y_ZERO: u8 = 6;
-const Y_LEN: usize = 7;
-
-/// A signal as `y[a] − x · y[b]` over the measurement vector: a point signal is exactly
-/// [`Measurement::signal`]'s `η − x θ`; a basic one reads `y[a] − 0·0 = y[a]` bit for bit
-/// (`v − (+0) = v` for every v, −0 and NaN included), so no branch on the signal kind.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct SignalTap {
-    a: u8,
-    b: u8,
-    x_m: f64,
-}
-
-impl SignalTap {
-    fn of(s: Signal) -> Self {
-        let basic = |a| Self {
-            a,
-            b: Y_ZERO,
-            x_m: 0.0,
-        };
-        match s {
-            Signal::Heave => basic(Y_HEAVE),
-            Signal::HeaveVelocity => basic(Y_HEAVE_VEL),
-            Signal::HeaveAcceleration => basic(Y_HEAVE_ACC),
-            Signal::Pitch => basic(Y_PITCH),
-            Signal::PitchRate => basic(Y_PITCH_RATE),
-            Signal::PitchAcceleration => basic(Y_PITCH_ACC),
-            Signal::VerticalDisplacement { x_m } => Self {
-                a: Y_HEAVE,
-                b: Y_PITCH,
-                x_m,
-            },
-            Signal::VerticalVelocity { x_m } => Self {
-                a: Y_HEAVE_VEL,
-                b: Y_PITCH_RATE,
-                x_m,
-            },
-            Signal::VerticalAcceleration { x_m } => Self {
-                a: Y_HEAVE_ACC,
-                b: Y_PITCH_ACC,
-                x_m,
-            },
-        }
-    }
-
-    #[inline(always)]
-    fn read(&self, y: &[f64; Y_LEN]) -> f64 {
-        y[self.a as usize] - self.x_m * y[self.b as usize]
-    }
-}
-
 /// [`AntiWindup`] in the hot record (back-calculation keeps T_t: `h/T_t` stays a division,
 /// as the formula is written).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,7 +67,7 @@ enum Aw {
 /// One loop's constants and state, together (the hot record).
 #[derive(Debug, Clone, PartialEq)]
 struct HotLoop {
-    tap: SignalTap,
+    signal: Signal,
     setpoint: f64,
     kp: f64,
     ki: f64,
@@ -153,7 +93,7 @@ struct HotLoop {
 impl HotLoop {
     fn new(s: &PidLoopSpec) -> Self {
         Self {
-            tap: SignalTap::of(s.signal),
+            signal: s.signal,
             setpoint: s.setpoint,
             kp: s.kp,
             ki: s.ki,
@@ -189,8 +129,10 @@ impl HotLoop {
 
     /// One sample with step `h` (≥ 0): the output u, and the loop's internals into `out`.
     #[inline(always)]
-    fn step(&mut self, h: f64, y: &[f64; Y_LEN], out: &mut LoopSample) -> f64 {
-        let meas = self.tap.read(y);
+    fn step(&mut self, h: f64, y: &Measurement, out: &mut LoopSample) -> f64 {
+        // A match on the signal kind (a predicted branch): the measurement goes straight from
+        // its field into the loop, no copy on the way.
+        let meas = y.signal(self.signal);
         let e = self.setpoint - meas;
         let p = self.kp * e;
         if self.started {
@@ -392,22 +334,13 @@ impl Controller for Pid {
     #[inline]
     fn update_into(&mut self, _t: f64, dt: f64, y: &Measurement, demand: &mut ActuatorDemand) {
         let h = dt.max(0.0);
-        let yv = [
-            y.heave_m,
-            y.heave_vel_mps,
-            y.heave_acc_mps2,
-            y.pitch_rad,
-            y.pitch_rate_rad_s,
-            y.pitch_acc_rad_s2,
-            0.0,
-        ];
         for ((l, s), u) in self
             .hot
             .iter_mut()
             .zip(self.samples.iter_mut())
             .zip(self.u.iter_mut())
         {
-            *u = l.step(h, &yv, s);
+            *u = l.step(h, y, s);
         }
         let mut angles = [0.0; MAX_ACTUATORS];
         for (k, a) in angles.iter_mut().enumerate().take(self.n_out) {

@@ -346,15 +346,13 @@ pub struct ClosedLoop {
     /// Whether `forces` forms the foils' hull inflow from the motions (some T-foil and
     /// `FoilInduced::FromMotions`).
     motion_inflow: bool,
-    /// Per actuator: an earlier actuator with bitwise the same servo, lift constants and
-    /// channels (its port/starboard twin), or `NO_TWIN`.
-    twin: [usize; MAX_ACTUATORS],
-    /// Per actuator: its servo has agreed bit for bit with its twin's at every step so far.
+    /// Per actuator i: actuator i + 1 has bitwise the same servo, lift constants and channels
+    /// (its port/starboard twin).
+    pair_next: [bool; MAX_ACTUATORS],
+    /// Per actuator j: its servo has agreed bit for bit with that of its twin j − 1 at every
+    /// step so far.
     synced: [bool; MAX_ACTUATORS],
 }
-
-/// No twin.
-const NO_TWIN: usize = usize::MAX;
 
 impl ClosedLoop {
     /// A closed loop of `actuators` driven by `controller` at speed U in water of density ρ,
@@ -440,7 +438,7 @@ impl ClosedLoop {
             used: vec![OUT_HEAVE, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE],
             lift,
             motion_inflow: false,
-            twin: [NO_TWIN; MAX_ACTUATORS],
+            pair_next: [false; MAX_ACTUATORS],
             synced: [false; MAX_ACTUATORS],
         })
         .map(|mut h: Self| {
@@ -449,7 +447,7 @@ impl ClosedLoop {
         })
     }
 
-    /// Set `motion_inflow`, `twin` and `synced` for the current induced-angle choice and
+    /// Set `motion_inflow`, `pair_next` and `synced` for the current induced-angle choice and
     /// channels and the current servo states.
     fn find_twins(&mut self) {
         let acts = self.actuators.actuators();
@@ -458,21 +456,19 @@ impl ClosedLoop {
             && acts
                 .iter()
                 .any(|a| matches!(a.surface(), Surface::TFoil(_)));
-        self.twin = [NO_TWIN; MAX_ACTUATORS];
+        self.pair_next = [false; MAX_ACTUATORS];
         self.synced = [false; MAX_ACTUATORS];
-        for j in 0..n {
-            let twin = (0..j).find(|&i| {
-                self.twin[i] == NO_TWIN
-                    && self.lift[i].same_bits(&self.lift[j])
-                    && self.alpha_channel[i] == self.alpha_channel[j]
-                    && self.orbital_channel[i] == NO_CHANNEL
-                    && self.orbital_channel[j] == NO_CHANNEL
-                    && self.actuators.servos_same_bits(i, j)
-            });
-            if let Some(i) = twin {
-                self.twin[j] = i;
-                self.synced[j] = true;
-            }
+        for i in 0..n.saturating_sub(1) {
+            let j = i + 1;
+            let second = i > 0 && self.pair_next[i - 1];
+            let twins = !second
+                && self.lift[i].same_bits(&self.lift[j])
+                && self.alpha_channel[i] == self.alpha_channel[j]
+                && self.orbital_channel[i] == NO_CHANNEL
+                && self.orbital_channel[j] == NO_CHANNEL
+                && self.actuators.servos_same_bits(i, j);
+            self.pair_next[i] = twins;
+            self.synced[j] = twins;
         }
     }
 
@@ -580,41 +576,54 @@ impl LoopHook for ClosedLoop {
         }
         let inflow = self.inflow;
         // Per actuator: the servo moves from t_k to t_{k+1} with this command held, and the
-        // force uses its mean angle over the step. A twin (same servo, lift constants and
-        // channels as an earlier actuator, in the same state) given the same demand bits
-        // takes the earlier one's new state, mean angle and force: what its own update would
-        // give, bit for bit. The sum keeps the actuator order.
+        // force uses its mean angle over the step. The twin after an actuator (same servo,
+        // lift constants and channels, in the same state) given the same demand bits takes
+        // its new state, mean angle and force: what its own update would give, bit for bit.
+        // The sum keeps the actuator order.
         let (mut f3, mut f5) = (0.0, 0.0);
-        for i in 0..n {
+        let mut i = 0;
+        while i < n {
             let d = self.demand.get(i);
-            let p = self.twin[i];
-            if p != NO_TWIN && self.synced[i] && d.to_bits() == self.demand.get(p).to_bits() {
-                self.actuators.copy_servo(p, i);
-                self.angles_mean[i] = self.angles_mean[p];
-                self.forces[i] = self.forces[p];
+            let j = i + 1;
+            let pair =
+                self.pair_next[i] && self.synced[j] && d.to_bits() == self.demand.get(j).to_bits();
+            let mean = if pair {
+                self.actuators.update_mean_pair(i, j, d, self.dt_s)
             } else {
-                self.synced[i] = false;
-                let mean = self.actuators.update_mean_one(i, d, self.dt_s);
-                self.angles_mean[i] = mean;
-                let c = &self.lift[i];
-                let induced = match self.induced {
-                    FoilInduced::FromMotions => c.induced_angle(&inflow),
-                    FoilInduced::Channel => {
-                        let w = self.orbital_channel[i];
-                        if w != NO_CHANNEL {
-                            self.orbital_w[i] = m.output(w);
-                        }
-                        match self.alpha_channel[i] {
-                            NO_CHANNEL => 0.0,
-                            ch => m.output(ch),
-                        }
+                if self.pair_next[i] {
+                    // The twins part for good (the loop does not check them again).
+                    self.synced[j] = false;
+                }
+                self.actuators.update_mean_one(i, d, self.dt_s)
+            };
+            let c = &self.lift[i];
+            let induced = match self.induced {
+                FoilInduced::FromMotions => c.induced_angle(&inflow),
+                FoilInduced::Channel => {
+                    let w = self.orbital_channel[i];
+                    if w != NO_CHANNEL {
+                        self.orbital_w[i] = m.output(w);
                     }
-                };
-                self.forces[i] = c.force(mean, induced, LiftMode::ControlAndNonlinear);
-            }
-            let f = &self.forces[i];
+                    match self.alpha_channel[i] {
+                        NO_CHANNEL => 0.0,
+                        ch => m.output(ch),
+                    }
+                }
+            };
+            let f = c.force(mean, induced, LiftMode::ControlAndNonlinear);
+            self.angles_mean[i] = mean;
+            self.forces[i] = f;
             f3 += f.force_n;
             f5 += f.moment_nm;
+            if pair {
+                self.angles_mean[j] = mean;
+                self.forces[j] = f;
+                f3 += f.force_n;
+                f5 += f.moment_nm;
+                i += 2;
+            } else {
+                i += 1;
+            }
         }
         *u = [f3, f5];
     }

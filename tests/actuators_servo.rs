@@ -135,3 +135,45 @@ fn reset_returns_to_the_bias() {
     assert_relative_eq!(s.angle_rad(), 7.5f64.to_radians(), max_relative = 1e-12);
     assert!(!s.at_angle_limit() && !s.at_rate_limit());
 }
+
+/// `ActuatorSet::update_mean_pair` (servo i stepped, servo j given its state) is bit for bit
+/// two `update_mean_one` calls with the same demand, with lag, rate and angle limits acting
+/// and non-finite demands; `servos_same_bits` holds after every pair step, and `Servo::same_bits`
+/// tells servos apart by any field (here: one step with another demand).
+#[test]
+fn pair_step_equals_two_single_steps_bit_for_bit() {
+    use ridecontrol::actuators::{ActuatorSet, ActuatorsConfig};
+    let cfg: ActuatorsConfig = serde_json::from_str(
+        r#"{"demihulls": 2,
+        "tfoil": {"lt_m": 1.0, "area_m2": 0.02, "aspect_ratio": 3.0, "rate_limit_deg_s": 60.0,
+                  "time_constant_s": 0.0213},
+        "trimtab": {"x_m": -1.7, "area_m2": 0.02, "aspect_ratio": 4.0}}"#,
+    )
+    .unwrap();
+    let mut paired = ActuatorSet::from_config(&cfg).unwrap();
+    let mut single = paired.clone();
+    let mut r = Rng::new(42);
+    for k in 0..5000u32 {
+        for i in [0usize, 2] {
+            let d = match k % 97 {
+                5 => f64::NAN,
+                6 => f64::INFINITY,
+                _ => r.uniform_in(-0.5, 0.5),
+            };
+            let dt = if k % 31 == 0 { 0.005 } else { 0.01 };
+            let a = paired.update_mean_pair(i, i + 1, d, dt);
+            let b0 = single.update_mean_one(i, d, dt);
+            let b1 = single.update_mean_one(i + 1, d, dt);
+            assert_eq!(a.to_bits(), b0.to_bits(), "step {k}");
+            assert_eq!(a.to_bits(), b1.to_bits(), "step {k}");
+            assert!(paired.servos_same_bits(i, i + 1));
+            for j in [i, i + 1] {
+                assert!(paired.actuators()[j]
+                    .servo()
+                    .same_bits(single.actuators()[j].servo()));
+            }
+        }
+    }
+    single.update_mean_one(1, 0.1, 0.01);
+    assert!(!single.servos_same_bits(0, 1));
+}

@@ -275,11 +275,11 @@ fn measurement(rng: &mut Rng, k: u32, scale: f64) -> Measurement {
         ..Default::default()
     };
     // Signed zeros now and then (e − 0, kp·(−0), sums of zeros).
-    if k % 13 == 0 {
+    if k.is_multiple_of(13) {
         m.heave_vel_mps = -0.0;
         m.pitch_rate_rad_s = 0.0;
     }
-    if k % 17 == 0 {
+    if k.is_multiple_of(17) {
         m.pitch_rad = -0.0;
         m.heave_m = -0.0;
     }

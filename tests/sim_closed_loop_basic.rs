@@ -505,3 +505,71 @@ fn metrics_only_and_fully_recorded_runs_are_the_same_run() {
         assert!(full.heave_rms_m > 0.0 && full.tfoil_peak_command_deg > 0.0);
     }
 }
+
+/// The port/starboard twins' shared step (`ClosedLoop::set_share_twins`, on by default)
+/// changes no bit of any recorded sample against stepping every actuator on its own: with a
+/// symmetric controller (twins stay together), with loops that differ per side and saturate
+/// (the foils part at once, the tabs part when the starboard-only loop first acts), with rate
+/// and angle limits active, at 50 Hz sampling, and with the orbital velocity (derived
+/// channels).
+#[test]
+fn twin_sharing_changes_no_bit() {
+    let asym: ControllerConfig = serde_json::from_str(
+        r#"{"type": "pid", "loops": [
+        {"actuators": ["tfoil_port"], "signal": "pitch_rate", "kp": -3.0, "ki": -2.0,
+         "kd": -0.05},
+        {"actuators": ["tfoil_stbd", "tfoil_port"], "signal": "vertical_velocity", "x_m": 1.0,
+         "kp": 4.0, "ki": 1.0, "anti_windup": "back_calculation", "tracking_time_s": 0.05},
+        {"actuators": ["trimtab_port", "trimtab_stbd"], "signal": "pitch", "kp": 8.0,
+         "ki": 3.0},
+        {"actuators": ["trimtab_stbd"], "signal": "heave_acceleration", "kp": 0.05}]}"#,
+    )
+    .unwrap();
+    let mut cases = vec![
+        ("symmetric", pid(-6.0, 20.0, 0.5), false),
+        ("asymmetric", asym.clone(), false),
+        ("orbital", pid(-6.0, 20.0, 0.5), true),
+    ];
+    let mut slow = pid(-0.3, 0.3, 0.1);
+    if let ControllerConfig::Pid { sample_rate_hz, .. } = &mut slow {
+        *sample_rate_hz = Some(50.0);
+    }
+    cases.push(("50 Hz", slow, false));
+    let mut limits_seen = (0usize, 0usize);
+    for (name, ctl, orbital) in cases {
+        let mut r = settings(SEA, ctl, 0.01, 30.0);
+        if orbital {
+            let act: ActuatorsConfig = serde_json::from_str(&ACT.replace(
+                r#""aspect_ratio": 3.0,"#,
+                r#""aspect_ratio": 3.0, "depth_m": 0.15, "include_orbital_velocity": true,"#,
+            ))
+            .unwrap();
+            r.actuators = ActuatorSet::from_config(&act).unwrap();
+        }
+        let mut records = Vec::new();
+        for share in [true, false] {
+            let p = prepare_run(&db(), &r, None, true).unwrap();
+            let mut hook = p.hook;
+            hook.set_share_twins(share);
+            let mut sim = Simulation::new(p.plant, &p.waves, p.sim).unwrap();
+            let mut obs = VecObserver::default();
+            sim.run_with(&mut hook, &mut obs).unwrap();
+            // Every number of every sample, as bits (Debug prints floats exactly).
+            records.push(format!("{:?}", obs.samples));
+            let last = hook.actuators().actuators();
+            records.push(format!(
+                "{:?}",
+                last.iter().map(|a| a.servo()).collect::<Vec<_>>()
+            ));
+            for s in &obs.samples {
+                for a in &s.actuators {
+                    limits_seen.0 += usize::from(a.at_angle_limit);
+                    limits_seen.1 += usize::from(a.at_rate_limit);
+                }
+            }
+        }
+        assert_eq!(records[0], records[2], "{name}: samples");
+        assert_eq!(records[1], records[3], "{name}: final servo states");
+    }
+    assert!(limits_seen.0 > 0 && limits_seen.1 > 0, "{limits_seen:?}");
+}

@@ -352,6 +352,8 @@ pub struct ClosedLoop {
     /// Per actuator j: its servo has agreed bit for bit with that of its twin j − 1 at every
     /// step so far.
     synced: [bool; MAX_ACTUATORS],
+    /// Whether twins share their step (default true; see [`ClosedLoop::set_share_twins`]).
+    share_twins: bool,
 }
 
 impl ClosedLoop {
@@ -440,6 +442,7 @@ impl ClosedLoop {
             motion_inflow: false,
             pair_next: [false; MAX_ACTUATORS],
             synced: [false; MAX_ACTUATORS],
+            share_twins: true,
         })
         .map(|mut h: Self| {
             h.find_twins();
@@ -458,6 +461,9 @@ impl ClosedLoop {
                 .any(|a| matches!(a.surface(), Surface::TFoil(_)));
         self.pair_next = [false; MAX_ACTUATORS];
         self.synced = [false; MAX_ACTUATORS];
+        if !self.share_twins {
+            return;
+        }
         for i in 0..n.saturating_sub(1) {
             let j = i + 1;
             let second = i > 0 && self.pair_next[i - 1];
@@ -470,6 +476,16 @@ impl ClosedLoop {
             self.pair_next[i] = twins;
             self.synced[j] = twins;
         }
+    }
+
+    /// Let a port/starboard twin (the actuator after another with bitwise the same servo,
+    /// lift constants and channels, in the same state) take that actuator's servo step and
+    /// force whenever it gets the same demand bits (default true). The results are the same
+    /// bits either way (test `twin_sharing_changes_no_bit`); off, every actuator is stepped
+    /// on its own (a reference for tests and benchmarks).
+    pub fn set_share_twins(&mut self, on: bool) {
+        self.share_twins = on;
+        self.find_twins();
     }
 
     /// Measure the heave and pitch accelerations for the controller (default true). They

@@ -346,15 +346,15 @@ pub struct ClosedLoop {
     /// Whether `forces` forms the foils' hull inflow from the motions (some T-foil and
     /// `FoilInduced::FromMotions`).
     motion_inflow: bool,
-    /// Per actuator: an earlier actuator with bitwise the same servo, lift constants and
-    /// channels (its port/starboard twin), or `NO_TWIN`.
-    twin: [usize; MAX_ACTUATORS],
-    /// Per actuator: its servo has agreed bit for bit with its twin's at every step so far.
+    /// Per actuator i: actuator i + 1 has bitwise the same servo, lift constants and channels
+    /// (its port/starboard twin).
+    pair_next: [bool; MAX_ACTUATORS],
+    /// Per actuator j: its servo has agreed bit for bit with that of its twin j − 1 at every
+    /// step so far.
     synced: [bool; MAX_ACTUATORS],
+    /// Whether twins share their step (default true; see [`ClosedLoop::set_share_twins`]).
+    share_twins: bool,
 }
-
-/// No twin.
-const NO_TWIN: usize = usize::MAX;
 
 impl ClosedLoop {
     /// A closed loop of `actuators` driven by `controller` at speed U in water of density ρ,
@@ -440,8 +440,9 @@ impl ClosedLoop {
             used: vec![OUT_HEAVE, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_RATE],
             lift,
             motion_inflow: false,
-            twin: [NO_TWIN; MAX_ACTUATORS],
+            pair_next: [false; MAX_ACTUATORS],
             synced: [false; MAX_ACTUATORS],
+            share_twins: true,
         })
         .map(|mut h: Self| {
             h.find_twins();
@@ -449,7 +450,7 @@ impl ClosedLoop {
         })
     }
 
-    /// Set `motion_inflow`, `twin` and `synced` for the current induced-angle choice and
+    /// Set `motion_inflow`, `pair_next` and `synced` for the current induced-angle choice and
     /// channels and the current servo states.
     fn find_twins(&mut self) {
         let acts = self.actuators.actuators();
@@ -458,22 +459,33 @@ impl ClosedLoop {
             && acts
                 .iter()
                 .any(|a| matches!(a.surface(), Surface::TFoil(_)));
-        self.twin = [NO_TWIN; MAX_ACTUATORS];
+        self.pair_next = [false; MAX_ACTUATORS];
         self.synced = [false; MAX_ACTUATORS];
-        for j in 0..n {
-            let twin = (0..j).find(|&i| {
-                self.twin[i] == NO_TWIN
-                    && self.lift[i].same_bits(&self.lift[j])
-                    && self.alpha_channel[i] == self.alpha_channel[j]
-                    && self.orbital_channel[i] == NO_CHANNEL
-                    && self.orbital_channel[j] == NO_CHANNEL
-                    && self.actuators.servos_same_bits(i, j)
-            });
-            if let Some(i) = twin {
-                self.twin[j] = i;
-                self.synced[j] = true;
-            }
+        if !self.share_twins {
+            return;
         }
+        for i in 0..n.saturating_sub(1) {
+            let j = i + 1;
+            let second = i > 0 && self.pair_next[i - 1];
+            let twins = !second
+                && self.lift[i].same_bits(&self.lift[j])
+                && self.alpha_channel[i] == self.alpha_channel[j]
+                && self.orbital_channel[i] == NO_CHANNEL
+                && self.orbital_channel[j] == NO_CHANNEL
+                && self.actuators.servos_same_bits(i, j);
+            self.pair_next[i] = twins;
+            self.synced[j] = twins;
+        }
+    }
+
+    /// Let a port/starboard twin (the actuator after another with bitwise the same servo,
+    /// lift constants and channels, in the same state) take that actuator's servo step and
+    /// force whenever it gets the same demand bits (default true). The results are the same
+    /// bits either way (test `twin_sharing_changes_no_bit`); off, every actuator is stepped
+    /// on its own (a reference for tests and benchmarks).
+    pub fn set_share_twins(&mut self, on: bool) {
+        self.share_twins = on;
+        self.find_twins();
     }
 
     /// Measure the heave and pitch accelerations for the controller (default true). They
@@ -580,41 +592,54 @@ impl LoopHook for ClosedLoop {
         }
         let inflow = self.inflow;
         // Per actuator: the servo moves from t_k to t_{k+1} with this command held, and the
-        // force uses its mean angle over the step. A twin (same servo, lift constants and
-        // channels as an earlier actuator, in the same state) given the same demand bits
-        // takes the earlier one's new state, mean angle and force: what its own update would
-        // give, bit for bit. The sum keeps the actuator order.
+        // force uses its mean angle over the step. The twin after an actuator (same servo,
+        // lift constants and channels, in the same state) given the same demand bits takes
+        // its new state, mean angle and force: what its own update would give, bit for bit.
+        // The sum keeps the actuator order.
         let (mut f3, mut f5) = (0.0, 0.0);
-        for i in 0..n {
+        let mut i = 0;
+        while i < n {
             let d = self.demand.get(i);
-            let p = self.twin[i];
-            if p != NO_TWIN && self.synced[i] && d.to_bits() == self.demand.get(p).to_bits() {
-                self.actuators.copy_servo(p, i);
-                self.angles_mean[i] = self.angles_mean[p];
-                self.forces[i] = self.forces[p];
+            let j = i + 1;
+            let pair =
+                self.pair_next[i] && self.synced[j] && d.to_bits() == self.demand.get(j).to_bits();
+            let mean = if pair {
+                self.actuators.update_mean_pair(i, j, d, self.dt_s)
             } else {
-                self.synced[i] = false;
-                let mean = self.actuators.update_mean_one(i, d, self.dt_s);
-                self.angles_mean[i] = mean;
-                let c = &self.lift[i];
-                let induced = match self.induced {
-                    FoilInduced::FromMotions => c.induced_angle(&inflow),
-                    FoilInduced::Channel => {
-                        let w = self.orbital_channel[i];
-                        if w != NO_CHANNEL {
-                            self.orbital_w[i] = m.output(w);
-                        }
-                        match self.alpha_channel[i] {
-                            NO_CHANNEL => 0.0,
-                            ch => m.output(ch),
-                        }
+                if self.pair_next[i] {
+                    // The twins part for good (the loop does not check them again).
+                    self.synced[j] = false;
+                }
+                self.actuators.update_mean_one(i, d, self.dt_s)
+            };
+            let c = &self.lift[i];
+            let induced = match self.induced {
+                FoilInduced::FromMotions => c.induced_angle(&inflow),
+                FoilInduced::Channel => {
+                    let w = self.orbital_channel[i];
+                    if w != NO_CHANNEL {
+                        self.orbital_w[i] = m.output(w);
                     }
-                };
-                self.forces[i] = c.force(mean, induced, LiftMode::ControlAndNonlinear);
-            }
-            let f = &self.forces[i];
+                    match self.alpha_channel[i] {
+                        NO_CHANNEL => 0.0,
+                        ch => m.output(ch),
+                    }
+                }
+            };
+            let f = c.force(mean, induced, LiftMode::ControlAndNonlinear);
+            self.angles_mean[i] = mean;
+            self.forces[i] = f;
             f3 += f.force_n;
             f5 += f.moment_nm;
+            if pair {
+                self.angles_mean[j] = mean;
+                self.forces[j] = f;
+                f3 += f.force_n;
+                f5 += f.moment_nm;
+                i += 2;
+            } else {
+                i += 1;
+            }
         }
         *u = [f3, f5];
     }

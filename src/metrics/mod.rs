@@ -886,3 +886,204 @@ pub struct Metrics {
     /// Per actuator.
     pub actuators: Vec<ActuatorMetrics>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actuators::ServoLimits;
+    use crate::rng::Rng;
+
+    fn infos(n: usize) -> Vec<ActuatorInfo> {
+        (0..n)
+            .map(|i| ActuatorInfo {
+                name: format!("a{i}"),
+                kind: if i % 2 == 0 {
+                    ActuatorKind::Tfoil
+                } else {
+                    ActuatorKind::Trimtab
+                },
+                limits: ServoLimits {
+                    min_rad: -0.2 - 0.01 * i as f64,
+                    max_rad: 0.25,
+                    rate_rad_s: 1.0,
+                    time_constant_s: 0.02,
+                    bias_rad: 0.01 * i as f64,
+                },
+                x_m: 0.0,
+                y_m: 0.0,
+            })
+            .collect()
+    }
+
+    /// A random sample with `n` actuator entries.
+    fn sample(rng: &mut Rng, k: u64, dt: f64, n: usize) -> Sample {
+        Sample {
+            step: k,
+            t_s: k as f64 * dt,
+            heave_m: rng.normal(),
+            pitch_rad: 0.1 * rng.normal(),
+            accel_bow_mps2: rng.normal(),
+            accel_cg_mps2: 0.5 * rng.normal(),
+            // exact zeros and sign changes for the up-crossings
+            accel_stern_mps2: if k % 7 == 0 { 0.0 } else { rng.normal() },
+            actuators: (0..n)
+                .map(|_| ActuatorSample {
+                    command_rad: 0.2 * rng.normal(),
+                    actual_rad: 0.1 * rng.normal(),
+                    at_angle_limit: rng.uniform() < 0.3,
+                    at_rate_limit: rng.uniform() < 0.2,
+                    ..ActuatorSample::default()
+                })
+                .collect(),
+            ..Sample::default()
+        }
+    }
+
+    /// The exact text of every number of a summary (`{:?}` of an f64 round-trips its bits).
+    fn bits(m: &Metrics) -> String {
+        format!("{m:?}")
+    }
+
+    /// Each lane of an [`ActuatorGroup`] is bitwise an [`ActuatorChannel`] fed that lane.
+    #[test]
+    fn actuator_group_lanes_are_bitwise_channels() {
+        let chans: Vec<ActuatorChannel> = infos(4).iter().map(ActuatorChannel::new).collect();
+        let mut group = ActuatorGroup::for_channels(&chans)[0];
+        let mut single = chans.clone();
+        let mut rng = Rng::new(11);
+        for _ in 0..5000 {
+            let mut e = ActuatorRow::default();
+            for l in 0..ACTUATOR_LANES {
+                e.command_rad[l] = 0.3 * rng.normal();
+                e.actual_rad[l] = 0.2 * rng.normal();
+                e.at_angle_limit[l] = rng.uniform() < 0.4;
+                e.at_rate_limit[l] = rng.uniform() < 0.4;
+            }
+            group.add(&e);
+            for (l, ch) in single.iter_mut().enumerate() {
+                ch.add(
+                    e.command_rad[l],
+                    e.actual_rad[l],
+                    e.at_angle_limit[l],
+                    e.at_rate_limit[l],
+                );
+            }
+        }
+        for (l, ch) in single.iter().enumerate() {
+            let g = group.get(l);
+            assert_eq!(format!("{g:?}"), format!("{ch:?}"));
+        }
+    }
+
+    /// Buffered blocks give bitwise the statistics of step-by-step updates (a flush after
+    /// every step), for runs shorter than a block, of whole blocks and not, with the warm-up
+    /// ending inside a block, with 0 to 9 actuators (no group, one, two, and the separate
+    /// pass for more) and with steps that carry fewer actuator entries than configured.
+    #[test]
+    fn blocks_are_bitwise_step_by_step() {
+        let dt = 0.01;
+        for channels in [0, 1, 3, 4, 5, 8, 9] {
+            for steps in [0u64, 1, 63, 64, 65, 130, 1031] {
+                let mut cfg = MetricsConfig::new(dt, infos(channels));
+                cfg.start_time_s = 0.3; // step 30 (inside the first block)
+                let mut buffered = MetricsAccumulator::new(cfg.clone());
+                let mut stepwise = MetricsAccumulator::new(cfg);
+                let mut rng = Rng::new(steps + 100 * channels as u64);
+                for k in 0..steps {
+                    // now and then a step with fewer (or more) actuator entries
+                    let n = match k % 97 {
+                        5 => channels.saturating_sub(2),
+                        6 => channels + 1,
+                        _ => channels,
+                    };
+                    let s = sample(&mut rng, k, dt, n);
+                    buffered.record(&s).unwrap();
+                    stepwise.record(&s).unwrap();
+                    stepwise.flush();
+                    assert_eq!(stepwise.pending.len, 0);
+                }
+                // the summary and the count include the buffered steps
+                assert_eq!(buffered.samples(), stepwise.samples());
+                assert_eq!(bits(&buffered.summary()), bits(&stepwise.summary()));
+                assert!(buffered == stepwise);
+                buffered.finish(None).unwrap();
+                assert_eq!(buffered.pending.len, 0);
+                assert_eq!(bits(&buffered.summary()), bits(&stepwise.summary()));
+            }
+        }
+    }
+
+    /// `add_motion`/`add_actuator` and samples mixed: the same statistics as samples alone.
+    #[test]
+    fn direct_calls_and_samples_mix_in_order() {
+        let dt = 0.02;
+        let cfg = MetricsConfig::new(dt, infos(4));
+        let mut mixed = MetricsAccumulator::new(cfg.clone());
+        let mut samples = MetricsAccumulator::new(cfg);
+        let mut rng = Rng::new(3);
+        for k in 0..500 {
+            let s = sample(&mut rng, k, dt, 4);
+            samples.record(&s).unwrap();
+            if k % 3 == 0 {
+                mixed.add_motion(
+                    s.t_s,
+                    s.heave_m,
+                    s.pitch_rad,
+                    s.accel_bow_mps2,
+                    s.accel_cg_mps2,
+                    s.accel_stern_mps2,
+                );
+                for (i, a) in s.actuators.iter().enumerate() {
+                    mixed.add_actuator(
+                        i,
+                        a.command_rad,
+                        a.actual_rad,
+                        a.at_angle_limit,
+                        a.at_rate_limit,
+                    );
+                }
+            } else {
+                mixed.record(&s).unwrap();
+            }
+        }
+        assert_eq!(bits(&mixed.summary()), bits(&samples.summary()));
+    }
+
+    /// The block pass against the per-sample update as it was before blocks existed (the
+    /// motion sums and one [`ActuatorChannel`] per actuator, updated sample by sample).
+    #[test]
+    fn blocks_match_the_per_sample_update() {
+        let dt = 0.01;
+        for channels in [0, 2, 4, 6, 9] {
+            let mut cfg = MetricsConfig::new(dt, infos(channels));
+            cfg.start_time_s = 1.234;
+            let start = cfg.start_time_s;
+            let mut acc = MetricsAccumulator::new(cfg.clone());
+            let mut motion = MotionSums::new(dt);
+            let mut chans: Vec<ActuatorChannel> =
+                cfg.actuators.iter().map(ActuatorChannel::new).collect();
+            let mut rng = Rng::new(9 + channels as u64);
+            for k in 0..777 {
+                let s = sample(&mut rng, k, dt, channels);
+                acc.record(&s).unwrap();
+                let a = [s.accel_bow_mps2, s.accel_cg_mps2, s.accel_stern_mps2, 0.0];
+                motion.add(start, s.t_s, s.heave_m, s.pitch_rad, a);
+                if motion.recording {
+                    for (ch, a) in chans.iter_mut().zip(&s.actuators) {
+                        ch.add(
+                            a.command_rad,
+                            a.actual_rad,
+                            a.at_angle_limit,
+                            a.at_rate_limit,
+                        );
+                    }
+                }
+            }
+            acc.flush();
+            assert_eq!(format!("{:?}", acc.motion), format!("{motion:?}"));
+            for (i, ch) in chans.iter().enumerate() {
+                assert_eq!(format!("{:?}", acc.channel(i)), format!("{ch:?}"));
+            }
+        }
+    }
+}

@@ -114,15 +114,22 @@ fn bench_observers(c: &mut Criterion) {
             cfg.record_every = record_every;
             if let Some((only, runs)) = PROFILE.with(|p| p.borrow().clone()) {
                 if only == name {
-                    let t0 = std::time::Instant::now();
+                    let mut times = Vec::new();
                     for _ in 0..runs {
                         let mut sim =
                             Simulation::new(prepared.plant.clone(), &prepared.waves, cfg.clone())
                                 .expect("sim");
                         let mut h = hook();
+                        let t0 = BenchClock::now();
                         body(&mut sim, &mut h);
+                        times.push(t0.elapsed().as_secs_f64() * 1e3);
                     }
-                    eprintln!("{name}: {runs} runs in {:.3} s", t0.elapsed().as_secs_f64());
+                    times.sort_by(f64::total_cmp);
+                    eprintln!(
+                        "{name}: {runs} runs, min {:.3} ms, median {:.3} ms",
+                        times[0],
+                        times[times.len() / 2]
+                    );
                 }
                 return;
             }

@@ -925,7 +925,11 @@ mod tests {
             accel_bow_mps2: rng.normal(),
             accel_cg_mps2: 0.5 * rng.normal(),
             // exact zeros and sign changes for the up-crossings
-            accel_stern_mps2: if k % 7 == 0 { 0.0 } else { rng.normal() },
+            accel_stern_mps2: if k.is_multiple_of(7) {
+                0.0
+            } else {
+                rng.normal()
+            },
             actuators: (0..n)
                 .map(|_| ActuatorSample {
                     command_rad: 0.2 * rng.normal(),

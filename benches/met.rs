@@ -15,9 +15,15 @@
 //! - `cli_no_log`: the observer `ridecontrol run --no-log` builds: the metrics teed with a
 //!   `dyn` null observer and a step counter (the progress bar).
 //!
-//! `cargo bench --bench met`; with `RIDECONTROL_BENCH_CPU_TIME=1` the time is the thread's
-//! on-CPU time (Linux `/proc/thread-self/sched`) instead of wall time: steadier on a shared
-//! machine.
+//! - `accumulator_only`: the accumulator alone on 120,000 recorded samples (no simulation).
+//!
+//! `cargo bench --bench met`. `MET_PROFILE=<variant>:<runs>` runs one variant that many
+//! times outside criterion and prints the minimum and median time of a run (for `perf
+//! record`, and for min-of-N comparisons on a shared machine). With
+//! `RIDECONTROL_BENCH_CPU_TIME=1` the time is the thread's on-CPU time
+//! (`/proc/thread-self/sched`) instead of wall time; beware: that counter advances in
+//! scheduler ticks (4 ms here: the times it gives cluster at multiples of 4 ms), too coarse
+//! for differences of a few milliseconds in a 35 ms run; compare wall times instead.
 
 mod common;
 

@@ -1,6 +1,7 @@
 //! # Metrics
 //!
-//! Streaming summaries of a simulation, computed per step without allocation: RMS heave, pitch
+//! Streaming summaries of a simulation, computed without allocation per step (the steps are
+//! buffered and summed a block of [`BLOCK_STEPS`] at a time, bitwise as step by step): RMS heave, pitch
 //! and vertical accelerations at the bow, CG and stern reference points; motion-sickness
 //! incidence by O'Hanlon & McCauley (1974) and by the ISO 2631-1 (1997) Wf-weighted dose; and,
 //! per actuator, the fraction of time at the angle and rate limits, the peak command and the

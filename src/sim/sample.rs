@@ -120,7 +120,7 @@ pub enum SampleDetail {
     Metrics,
     /// Also the motions (heave, pitch, their rates and accelerations, the accelerations at
     /// bow, CG and stern) and per actuator the name, command, actual angle, rate and limit
-    /// flags (what [`crate::metrics::MetricsAccumulator`] reads).
+    /// flags.
     Motion,
     /// Everything (logs, tests).
     Full,

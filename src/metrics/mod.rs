@@ -1,6 +1,7 @@
 //! # Metrics
 //!
-//! Streaming summaries of a simulation, computed per step without allocation: RMS heave, pitch
+//! Streaming summaries of a simulation, computed without allocation per step (the steps are
+//! buffered and summed a block of [`BLOCK_STEPS`] at a time, bitwise as step by step): RMS heave, pitch
 //! and vertical accelerations at the bow, CG and stern reference points; motion-sickness
 //! incidence by O'Hanlon & McCauley (1974) and by the ISO 2631-1 (1997) Wf-weighted dose; and,
 //! per actuator, the fraction of time at the angle and rate limits, the peak command and the
@@ -925,7 +926,11 @@ mod tests {
             accel_bow_mps2: rng.normal(),
             accel_cg_mps2: 0.5 * rng.normal(),
             // exact zeros and sign changes for the up-crossings
-            accel_stern_mps2: if k % 7 == 0 { 0.0 } else { rng.normal() },
+            accel_stern_mps2: if k.is_multiple_of(7) {
+                0.0
+            } else {
+                rng.normal()
+            },
             actuators: (0..n)
                 .map(|_| ActuatorSample {
                     command_rad: 0.2 * rng.normal(),

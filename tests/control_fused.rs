@@ -1,5 +1,5 @@
-//! The fused PID (one hot record per loop, branch-free signal taps, per-actuator sums over a
-//! flat loop list) gives bit for bit what the per-loop formulation gives: the reference below
+//! The fused PID (one hot record per loop, per-actuator sums over a flat loop list, no
+//! per-step zeroing of the demand) gives bit for bit what the per-loop formulation gives: the reference below
 //! is the previous `Pid::update_into` (zero the demand, then per loop: signal by kind,
 //! derivative, clamp, anti-windup, `demand.add` per target), run side by side over many
 //! samples with saturation and every anti-windup scheme active, several loops on one

@@ -216,14 +216,30 @@ const MOTION_OUTPUTS: [usize; 6] = [
     OUT_PITCH_ACC,
 ];
 
-/// The plant outputs a sample of `detail` reads (besides what the hook reads), in the order
-/// they are evaluated; a [`SampleDetail::Full`] sample also reads the radiation outputs.
+/// The outputs a [`SampleDetail::Full`] sample is built from: the motions and the radiation
+/// force and moment.
+const FULL_OUTPUTS: [usize; 8] = [
+    OUT_HEAVE,
+    OUT_PITCH,
+    OUT_HEAVE_VEL,
+    OUT_PITCH_RATE,
+    OUT_HEAVE_ACC,
+    OUT_PITCH_ACC,
+    OUT_RAD_FORCE,
+    OUT_RAD_MOMENT,
+];
+
+/// The plant outputs a sample of `detail` reads (besides what the hook reads), to be
+/// tracked by the stepper (the first 8 distinct of the hook's and these are; an untracked
+/// one is evaluated on demand, with the same bits but 2-17 operations per wave component
+/// instead of a read).
 fn motion_outputs(detail: SampleDetail) -> &'static [usize] {
     match detail {
         SampleDetail::Step => &[],
         SampleDetail::HeavePitch => &HEAVE_PITCH_OUTPUTS,
         SampleDetail::Metrics => &METRICS_OUTPUTS,
-        SampleDetail::Motion | SampleDetail::Full => &MOTION_OUTPUTS,
+        SampleDetail::Motion => &MOTION_OUTPUTS,
+        SampleDetail::Full => &FULL_OUTPUTS,
     }
 }
 

@@ -14,7 +14,7 @@ mod common;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use ridecontrol::control::ControllerConfig;
 use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
-use ridecontrol::sim::{ClosedLoop, NullObserver, Simulation};
+use ridecontrol::sim::{NullObserver, Simulation};
 
 const STEPS: u64 = 120_000;
 
@@ -51,23 +51,7 @@ fn bench(c: &mut Criterion) {
         ("pid_asymmetric", asymmetric()),
         ("passive", passive),
     ] {
-        let hook = || {
-            let mut h = ClosedLoop::new(
-                run.actuators.clone(),
-                ctl.build(&run.actuators.infos()).expect("controller"),
-                db.rho_kg_m3,
-                db.speed_mps,
-                run.dt_s,
-                run.ramp_s,
-                Some(&prepared.field),
-                None,
-            )
-            .expect("hook");
-            h.set_measure_accelerations(ridecontrol::scenario::run::controller_uses_accelerations(
-                &ctl,
-            ));
-            h
-        };
+        let hook = || common::closed_loop(&db, &run, &prepared.field, &ctl);
         group.bench_function(id, |b| {
             b.iter_batched(
                 || {

@@ -193,25 +193,7 @@ fn bench_issue3(c: &mut Criterion) {
             prepared.waves.len()
         );
         let id = format!("{plant:?}");
-        let hook = || {
-            let mut h = ridecontrol::sim::ClosedLoop::new(
-                run.actuators.clone(),
-                run.controller
-                    .build(&run.actuators.infos())
-                    .expect("controller"),
-                db.rho_kg_m3,
-                db.speed_mps,
-                run.dt_s,
-                run.ramp_s,
-                Some(&prepared.field),
-                None,
-            )
-            .expect("hook");
-            h.set_measure_accelerations(ridecontrol::scenario::run::controller_uses_accelerations(
-                &run.controller,
-            ));
-            h
-        };
+        let hook = || common::closed_loop(&db, &run, &prepared.field, &run.controller);
         group.bench_function(id.clone(), |b| {
             b.iter_batched(
                 hook,
@@ -249,7 +231,7 @@ fn bench_issue3(c: &mut Criterion) {
                     let mut mcfg = MetricsConfig::new(run.dt_s, run.actuators.infos());
                     mcfg.start_time_s = run.ramp_s;
                     let mut m = MetricsAccumulator::new(mcfg);
-                    let t0 = BenchClock::now();
+                    let t0 = common::BenchClock::now();
                     sim.run_with(&mut hook, &mut m).expect("run");
                     total += t0.elapsed();
                     std::hint::black_box(m.summary());
@@ -275,42 +257,6 @@ fn bench_issue3(c: &mut Criterion) {
         });
     }
     group.finish();
-}
-
-/// Wall time, or the thread's on-CPU time when `RIDECONTROL_BENCH_CPU_TIME` is set (and
-/// `/proc/thread-self/sched` is readable).
-enum BenchClock {
-    Wall(std::time::Instant),
-    Cpu(u64),
-}
-
-/// The calling thread's on-CPU time \[ns\] from `/proc/thread-self/sched`
-/// (`se.sum_exec_runtime`, in ms with six decimals).
-fn thread_cpu_ns() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/thread-self/sched").ok()?;
-    let line = s.lines().find(|l| l.starts_with("se.sum_exec_runtime"))?;
-    let ms: f64 = line.split(':').nth(1)?.trim().parse().ok()?;
-    Some((ms * 1e6).round() as u64)
-}
-
-impl BenchClock {
-    fn now() -> Self {
-        if std::env::var_os("RIDECONTROL_BENCH_CPU_TIME").is_some() {
-            if let Some(ns) = thread_cpu_ns() {
-                return Self::Cpu(ns);
-            }
-        }
-        Self::Wall(std::time::Instant::now())
-    }
-
-    fn elapsed(&self) -> std::time::Duration {
-        match self {
-            Self::Wall(t) => t.elapsed(),
-            Self::Cpu(ns) => {
-                std::time::Duration::from_nanos(thread_cpu_ns().unwrap_or(*ns).saturating_sub(*ns))
-            }
-        }
-    }
 }
 
 criterion_group!(benches, bench, bench_closed_loop, bench_issue3);

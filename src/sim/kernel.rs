@@ -652,6 +652,34 @@ mod avx2 {
         rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
     }
 
+    /// The anchors r_0 = Re(c p), r_1 = Re(c q) and 2 cos ωh of the 4 components at `o`,
+    /// with their coefficients at `kk` of `cr`, `ci`. Caller: kk + 4 ≤ the coefficients'
+    /// lengths, o + 4 ≤ every phasor array's and `tc`'s.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn anchors(
+        cr: &[f64],
+        ci: &[f64],
+        kk: usize,
+        p: [&[f64]; 4],
+        tc: &[f64],
+        o: usize,
+    ) -> (__m256d, __m256d, __m256d) {
+        let [pr, pi, qr, qi] = p;
+        // SAFETY: the caller's bounds.
+        unsafe {
+            let a = _mm256_loadu_pd(cr.as_ptr().add(kk));
+            let b = _mm256_loadu_pd(ci.as_ptr().add(kk));
+            let x = _mm256_loadu_pd(pr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(pi.as_ptr().add(o));
+            let r0 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            let x = _mm256_loadu_pd(qr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(qi.as_ptr().add(o));
+            let r1 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            (r0, r1, _mm256_loadu_pd(tc.as_ptr().add(o)))
+        }
+    }
+
     /// Half `h` (0: lanes 0-3, 4: lanes 4-7) of channel `c` over a time block, as
     /// `avx512::recur_block` does for whole blocks of 8; the 16 accumulators are stored to
     /// `acc[k]`. Caller: the bounds of `avx512::recur_block`.
@@ -669,22 +697,13 @@ mod avx2 {
         ki: &[f64],
         acc: &mut [[f64; 4]; BLOCK],
     ) {
-        let [pr, pi, qr, qi] = p;
         let mut a = [_mm256_setzero_pd(); BLOCK];
         for b in 0..ncp / LANES {
             let o = b * LANES + h;
             let kk = (b * m + c) * LANES + h;
             // SAFETY: the caller's bounds.
             unsafe {
-                let cr = _mm256_loadu_pd(kr.as_ptr().add(kk));
-                let ci = _mm256_loadu_pd(ki.as_ptr().add(kk));
-                let x = _mm256_loadu_pd(pr.as_ptr().add(o));
-                let y = _mm256_loadu_pd(pi.as_ptr().add(o));
-                let mut r0 = _mm256_fmsub_pd(cr, x, _mm256_mul_pd(ci, y));
-                let x = _mm256_loadu_pd(qr.as_ptr().add(o));
-                let y = _mm256_loadu_pd(qi.as_ptr().add(o));
-                let mut r1 = _mm256_fmsub_pd(cr, x, _mm256_mul_pd(ci, y));
-                let t = _mm256_loadu_pd(tc.as_ptr().add(o));
+                let (mut r0, mut r1, t) = anchors(kr, ki, kk, p, tc, o);
                 a[0] = _mm256_add_pd(a[0], r0);
                 a[1] = _mm256_add_pd(a[1], r1);
                 for k in 2..BLOCK {
@@ -740,21 +759,12 @@ mod avx2 {
         k: usize,
         o: usize,
     ) -> __m256d {
-        let [pr, pi, qr, qi] = p;
         // SAFETY: the caller's bounds (o + 4 ≤ every length).
         unsafe {
-            let a = _mm256_loadu_pd(cr.as_ptr().add(o));
-            let b = _mm256_loadu_pd(ci.as_ptr().add(o));
-            let x = _mm256_loadu_pd(pr.as_ptr().add(o));
-            let y = _mm256_loadu_pd(pi.as_ptr().add(o));
-            let mut r0 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            let (mut r0, mut r1, t) = anchors(cr, ci, o, p, tc, o);
             if k == 0 {
                 return r0;
             }
-            let x = _mm256_loadu_pd(qr.as_ptr().add(o));
-            let y = _mm256_loadu_pd(qi.as_ptr().add(o));
-            let mut r1 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
-            let t = _mm256_loadu_pd(tc.as_ptr().add(o));
             for _ in 1..k {
                 let r2 = _mm256_fmsub_pd(t, r1, r0);
                 (r0, r1) = (r1, r2);

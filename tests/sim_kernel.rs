@@ -258,6 +258,51 @@ fn rotate_is_bitwise_equal_on_every_isa_including_unpadded_tails() {
     }
 }
 
+/// The fused block-anchor update equals `rotate(p, b)` followed by a copy of the new p
+/// rotated by r (the stepper's former two-pass update), bit for bit on every ISA; known
+/// answer against e^{i(a + 16θ)} and e^{i(a + 17θ)}.
+#[test]
+fn block_anchors_equal_a_rotation_and_a_rotated_copy_on_every_isa() {
+    let isas = isas();
+    let mut rng = Rng::new(77);
+    for &n in &COUNTS {
+        let np = kernel::padded(n);
+        let [pr, pi, rr, ri] = phasors(&mut rng, n);
+        // The block rotation e^{i16θ} from the step's angle.
+        let (mut br, mut bi) = (vec![0.0; np], vec![0.0; np]);
+        for i in 0..n {
+            let th = ri[i].atan2(rr[i]);
+            (br[i], bi[i]) = ((16.0 * th).cos(), (16.0 * th).sin());
+        }
+        let (mut wr, mut wi) = (pr.clone(), pi.clone());
+        kernel::rotate_on(Isa::Baseline, &mut wr, &mut wi, &br, &bi);
+        let (mut vr, mut vi) = (wr.clone(), wi.clone());
+        kernel::rotate_on(Isa::Baseline, &mut vr, &mut vi, &rr, &ri);
+        for &isa in &isas {
+            let (mut p0, mut p1) = (pr.clone(), pi.clone());
+            let (mut q0, mut q1) = (vec![f64::NAN; np], vec![f64::NAN; np]);
+            kernel::block_anchors_on(
+                isa,
+                [&mut p0, &mut p1],
+                [&mut q0, &mut q1],
+                [&br, &bi],
+                [&rr, &ri],
+            );
+            assert_eq!(bits(&p0), bits(&wr), "{isa:?} n {n}");
+            assert_eq!(bits(&p1), bits(&wi), "{isa:?} n {n}");
+            assert_eq!(bits(&q0), bits(&vr), "{isa:?} n {n}");
+            assert_eq!(bits(&q1), bits(&vi), "{isa:?} n {n}");
+        }
+        for i in 0..n {
+            let (a, th) = (pi[i].atan2(pr[i]), ri[i].atan2(rr[i]));
+            assert!((wr[i] - (a + 16.0 * th).cos()).abs() < 1e-14);
+            assert!((wi[i] - (a + 16.0 * th).sin()).abs() < 1e-14);
+            assert!((vr[i] - (a + 17.0 * th).cos()).abs() < 1e-14);
+            assert!((vi[i] - (a + 17.0 * th).sin()).abs() < 1e-14);
+        }
+    }
+}
+
 #[test]
 fn re_dot_follows_the_documented_order_and_the_bit_test_discriminates() {
     let isas = isas();

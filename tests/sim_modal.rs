@@ -535,3 +535,41 @@ fn modal_discretisation_equals_the_matrix_exponential() {
         }
     }
 }
+
+/// The modal dot products follow the documented 8-lane order, written out here: lane
+/// i mod 8 accumulates `fma(c_i, z_i, acc)` in increasing i, the lanes combined as
+/// ((0+1)+(2+3))+((4+5)+(6+7)), on every instruction set; and the test discriminates (the
+/// 4-lane order used before differs on the same data).
+#[test]
+fn modal_dot_follows_the_documented_eight_lane_order() {
+    let mut rng = Rng::new(21);
+    let mut differs = false;
+    for n in [8usize, 16, 30, 97] {
+        let np = kernel::padded(n);
+        let pad = |v: f64, i: usize| if i < n { v } else { 0.0 };
+        let c: Vec<f64> = (0..np)
+            .map(|i| pad(rng.normal() * 10f64.powf(rng.uniform_in(-3.0, 3.0)), i))
+            .collect();
+        let z: Vec<f64> = (0..np).map(|i| pad(rng.normal(), i)).collect();
+        let mut acc = [0.0f64; 8];
+        for i in 0..np {
+            acc[i % 8] = c[i].mul_add(z[i], acc[i % 8]);
+        }
+        let want =
+            ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+        let mut acc4 = [0.0f64; 4];
+        for i in 0..np {
+            acc4[i % 4] = c[i].mul_add(z[i], acc4[i % 4]);
+        }
+        let four = (acc4[0] + acc4[1]) + (acc4[2] + acc4[3]);
+        differs |= four.to_bits() != want.to_bits();
+        for isa in kernel::Isa::ALL
+            .into_iter()
+            .filter(|&i| kernel::supported(i))
+        {
+            let got = kernel::modal_dot_on(isa, &c, &z);
+            assert_eq!(got.to_bits(), want.to_bits(), "{isa:?} n {n}");
+        }
+    }
+    assert!(differs, "the data should tell the two orders apart");
+}

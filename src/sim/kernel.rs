@@ -44,14 +44,17 @@
 //! - AVX2 + FMA: explicit 256-bit intrinsics, the 8 lanes as two 4-lane halves (for the
 //!   block kernel two passes per channel, the 16 accumulators of a half in registers);
 //! - AVX-512F: explicit 512-bit intrinsics, one register = the 8 fixed lanes; the block
-//!   kernel runs channel by channel with the 16 step accumulators in registers and two
-//!   blocks of 8 components per iteration (two independent recurrence chains: each step
-//!   waits for the previous one's 4-cycle fused multiply-add), and reduces the accumulators
-//!   by a transposition (8 accumulators into one register) instead of one by one. The
-//!   rotation alone, the on-demand evaluation and the plant update keep the AVX2 bodies in
-//!   the dispatching functions (the rotation and the plant update were faster so on Zen 4,
-//!   where 512-bit operations are split into two 256-bit halves); the plant update's AVX-512
-//!   body remains for `plant_update_on`.
+//!   kernel runs channel by channel with the 16 step accumulators in registers and four
+//!   blocks of 8 components per iteration (four independent recurrence chains: each step
+//!   waits for the previous one's 4-cycle fused multiply-add, and two chains left the FMA
+//!   pipes idle half the time: 610 → 521 ns per 6-channel block on Zen 5), and reduces the
+//!   accumulators by a transposition (8 accumulators into one register) instead of one by
+//!   one. The modal update has its own AVX-512 body (half the instructions of the AVX2 one:
+//!   19.4 → 10.4 ns per 30-state step on Zen 5). The rotation alone, the on-demand
+//!   evaluation and the dense plant update keep the AVX2 bodies in the dispatching
+//!   functions (the rotation and the plant update were faster so on Zen 4, where 512-bit
+//!   operations are split into two 256-bit halves); the plant update's AVX-512 body remains
+//!   for `plant_update_on`.
 //!
 //! Explicit intrinsics because LLVM's own vectorisation of these loops for AVX-512 used
 //! gathers and scatters (3-5 × slower than AVX2). The `_mm512` intrinsics need rustc 1.89
@@ -266,6 +269,24 @@ fn rotate_base(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_scalar(pr, pi, rr, ri);
 }
 
+/// One rotation `x·r` with the rotation kernel's roundings.
+#[inline(always)]
+fn rot_scalar(x: f64, y: f64, c: f64, d: f64) -> (f64, f64) {
+    (x.mul_add(c, -(y * d)), x.mul_add(d, y * c))
+}
+
+fn block_anchors_base(p: [&mut [f64]; 2], q: [&mut [f64]; 2], b: [&[f64]; 2], r: [&[f64]; 2]) {
+    let [pr, pi] = p;
+    let [qr, qi] = q;
+    let [br, bi] = b;
+    let [rr, ri] = r;
+    for i in 0..pr.len() {
+        let (x, y) = rot_scalar(pr[i], pi[i], br[i], bi[i]);
+        (pr[i], pi[i]) = (x, y);
+        (qr[i], qi[i]) = rot_scalar(x, y, rr[i], ri[i]);
+    }
+}
+
 /// The anchor value `Re(c p) = fma(c_re, p_re, −(c_im p_im))` of one component.
 #[inline(always)]
 fn anchor_scalar(cr: f64, ci: f64, pr: f64, pi: f64) -> f64 {
@@ -380,7 +401,7 @@ mod avx512 {
     /// (each sum `x + y` is bitwise `y + x`).
     #[inline]
     #[target_feature(enable = "avx512f")]
-    fn reduce(a: __m512d) -> f64 {
+    pub(super) fn reduce(a: __m512d) -> f64 {
         let t = _mm512_add_pd(a, _mm512_permute_pd::<0x55>(a));
         let u = _mm512_add_pd(t, _mm512_permutex_pd::<0x4E>(t));
         let v = _mm512_add_pd(u, _mm512_shuffle_f64x2::<0x4E>(u, u));
@@ -459,35 +480,54 @@ mod avx512 {
             }
         };
         let nb = ncp / LANES;
+        // G blocks of 8 components at a time: G independent recurrence chains (each step of
+        // a chain waits on its previous fused multiply-add, 4 cycles), their values added
+        // to each step's accumulator in component order (block b before block b + 1), so
+        // the grouping changes no bit.
+        #[inline]
+        #[target_feature(enable = "avx512f")]
+        fn groups<const G: usize>(
+            acc: &mut [__m512d; BLOCK],
+            b: usize,
+            anchors: &impl Fn(usize) -> (__m512d, __m512d, __m512d),
+        ) {
+            let mut r0 = [_mm512_setzero_pd(); G];
+            let mut r1 = [_mm512_setzero_pd(); G];
+            let mut t = [_mm512_setzero_pd(); G];
+            for g in 0..G {
+                (r0[g], r1[g], t[g]) = anchors(b + g);
+            }
+            for g in 0..G {
+                acc[0] = _mm512_add_pd(acc[0], r0[g]);
+            }
+            for g in 0..G {
+                acc[1] = _mm512_add_pd(acc[1], r1[g]);
+            }
+            for k in 2..BLOCK {
+                let mut r2 = [_mm512_setzero_pd(); G];
+                for g in 0..G {
+                    r2[g] = _mm512_fmsub_pd(t[g], r1[g], r0[g]);
+                }
+                for g in 0..G {
+                    acc[k] = _mm512_add_pd(acc[k], r2[g]);
+                }
+                r0 = r1;
+                r1 = r2;
+            }
+        }
         for c in 0..m {
             let mut acc = [_mm512_setzero_pd(); BLOCK];
-            // Two blocks of 8 per iteration: two independent recurrence chains (each step
-            // waits on the previous one's fused multiply-add), the first block's values
-            // added before the second's, as in component order.
+            let at = |b: usize| anchors(b * LANES, (b * m + c) * LANES);
             let mut b = 0;
-            while b + 1 < nb {
-                let (mut r0, mut r1, t) = anchors(b * LANES, (b * m + c) * LANES);
-                let (mut s0, mut s1, u) = anchors((b + 1) * LANES, ((b + 1) * m + c) * LANES);
-                acc[0] = _mm512_add_pd(_mm512_add_pd(acc[0], r0), s0);
-                acc[1] = _mm512_add_pd(_mm512_add_pd(acc[1], r1), s1);
-                for k in 2..BLOCK {
-                    let r2 = _mm512_fmsub_pd(t, r1, r0);
-                    let s2 = _mm512_fmsub_pd(u, s1, s0);
-                    acc[k] = _mm512_add_pd(_mm512_add_pd(acc[k], r2), s2);
-                    (r0, r1) = (r1, r2);
-                    (s0, s1) = (s1, s2);
-                }
-                b += 2;
+            while b + 4 <= nb {
+                groups::<4>(&mut acc, b, &at);
+                b += 4;
             }
-            if b < nb {
-                let (mut r0, mut r1, t) = anchors(b * LANES, (b * m + c) * LANES);
-                acc[0] = _mm512_add_pd(acc[0], r0);
-                acc[1] = _mm512_add_pd(acc[1], r1);
-                for k in 2..BLOCK {
-                    let r2 = _mm512_fmsub_pd(t, r1, r0);
-                    acc[k] = _mm512_add_pd(acc[k], r2);
-                    (r0, r1) = (r1, r2);
-                }
+            match nb - b {
+                3 => groups::<3>(&mut acc, b, &at),
+                2 => groups::<2>(&mut acc, b, &at),
+                1 => groups::<1>(&mut acc, b, &at),
+                _ => {}
             }
             let mut v = [0.0f64; BLOCK];
             // SAFETY: v holds 16 values.
@@ -652,31 +692,31 @@ mod avx2 {
         rotate_scalar(&mut pr[done..], &mut pi[done..], &rr[done..], &ri[done..]);
     }
 
-    /// The anchors r_0 = Re(c p), r_1 = Re(c q) and 2 cos ωh of the 4 components at `o`,
-    /// with their coefficients at `kk` of `cr`, `ci`. Caller: kk + 4 ≤ the coefficients'
-    /// lengths, o + 4 ≤ every phasor array's and `tc`'s.
-    #[inline]
+    /// [`super::block_anchors`] (caller: every slice ≥ `p[0].len()`, a multiple of 4).
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn anchors(
-        cr: &[f64],
-        ci: &[f64],
-        kk: usize,
-        p: [&[f64]; 4],
-        tc: &[f64],
-        o: usize,
-    ) -> (__m256d, __m256d, __m256d) {
-        let [pr, pi, qr, qi] = p;
-        // SAFETY: the caller's bounds.
-        unsafe {
-            let a = _mm256_loadu_pd(cr.as_ptr().add(kk));
-            let b = _mm256_loadu_pd(ci.as_ptr().add(kk));
-            let x = _mm256_loadu_pd(pr.as_ptr().add(o));
-            let y = _mm256_loadu_pd(pi.as_ptr().add(o));
-            let r0 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
-            let x = _mm256_loadu_pd(qr.as_ptr().add(o));
-            let y = _mm256_loadu_pd(qi.as_ptr().add(o));
-            let r1 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
-            (r0, r1, _mm256_loadu_pd(tc.as_ptr().add(o)))
+    pub(super) unsafe fn block_anchors(
+        p: [&mut [f64]; 2],
+        q: [&mut [f64]; 2],
+        b: [&[f64]; 2],
+        r: [&[f64]; 2],
+    ) {
+        let n = p[0].len();
+        let ld = |s: &[f64], o: usize| {
+            // SAFETY: o + 4 ≤ n ≤ the slice's length (the caller's bound).
+            unsafe { _mm256_loadu_pd(s.as_ptr().add(o)) }
+        };
+        let [pr, pi] = p;
+        let [qr, qi] = q;
+        for o in (0..n).step_by(4) {
+            let (x, y) = rot(ld(pr, o), ld(pi, o), ld(b[0], o), ld(b[1], o));
+            let (u, v) = rot(x, y, ld(r[0], o), ld(r[1], o));
+            // SAFETY: as for the loads.
+            unsafe {
+                _mm256_storeu_pd(pr.as_mut_ptr().add(o), x);
+                _mm256_storeu_pd(pi.as_mut_ptr().add(o), y);
+                _mm256_storeu_pd(qr.as_mut_ptr().add(o), u);
+                _mm256_storeu_pd(qi.as_mut_ptr().add(o), v);
+            }
         }
     }
 
@@ -716,6 +756,34 @@ mod avx2 {
         for k in 0..BLOCK {
             // SAFETY: acc[k] holds 4 values.
             unsafe { _mm256_storeu_pd(acc[k].as_mut_ptr(), a[k]) };
+        }
+    }
+
+    /// The anchors r_0 = Re(c p), r_1 = Re(c q) and 2 cos ωh of the 4 components at `o`,
+    /// with their coefficients at `kk` of `cr`, `ci`. Caller: kk + 4 ≤ the coefficients'
+    /// lengths, o + 4 ≤ every phasor array's and `tc`'s.
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn anchors(
+        cr: &[f64],
+        ci: &[f64],
+        kk: usize,
+        p: [&[f64]; 4],
+        tc: &[f64],
+        o: usize,
+    ) -> (__m256d, __m256d, __m256d) {
+        let [pr, pi, qr, qi] = p;
+        // SAFETY: the caller's bounds.
+        unsafe {
+            let a = _mm256_loadu_pd(cr.as_ptr().add(kk));
+            let b = _mm256_loadu_pd(ci.as_ptr().add(kk));
+            let x = _mm256_loadu_pd(pr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(pi.as_ptr().add(o));
+            let r0 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            let x = _mm256_loadu_pd(qr.as_ptr().add(o));
+            let y = _mm256_loadu_pd(qi.as_ptr().add(o));
+            let r1 = _mm256_fmsub_pd(a, x, _mm256_mul_pd(b, y));
+            (r0, r1, _mm256_loadu_pd(tc.as_ptr().add(o)))
         }
     }
 
@@ -919,6 +987,59 @@ fn rotate_level(level: u8, pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64
 #[allow(dead_code)]
 pub(crate) fn rotate(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     rotate_level(level(), pr, pi, rr, ri)
+}
+
+#[inline]
+fn block_anchors_level(
+    level: u8,
+    p: [&mut [f64]; 2],
+    q: [&mut [f64]; 2],
+    b: [&[f64]; 2],
+    r: [&[f64]; 2],
+) {
+    let n = p[0].len();
+    assert!(
+        n.is_multiple_of(LANES)
+            && p[1].len() == n
+            && q.iter().all(|s| s.len() == n)
+            && b.iter().chain(&r).all(|s| s.len() >= n),
+        "block_anchors: lengths do not match"
+    );
+    match level {
+        // SAFETY: AVX2 and FMA are present (levels 2 and 3; no AVX-512 body, as for
+        // `rotate`); lengths checked above.
+        #[cfg(target_arch = "x86_64")]
+        2 | 3 => unsafe { avx2::block_anchors(p, q, b, r) },
+        _ => block_anchors_base(p, q, b, r),
+    }
+}
+
+/// The next time block's anchors in one pass: `p ← p·b` (the block rotation e^{iω 16h}),
+/// then `q ← p·r` (the step rotation, from the new p), each product with [`rotate`]'s
+/// roundings: bitwise `rotate(p, b)` followed by a copy of p rotated by r, in one pass over
+/// the components instead of three (lengths: p and q equal, a multiple of 8; b and r at
+/// least as long).
+#[inline]
+pub(crate) fn block_anchors(
+    p: [&mut [f64]; 2],
+    q: [&mut [f64]; 2],
+    b: [&[f64]; 2],
+    r: [&[f64]; 2],
+) {
+    block_anchors_level(level(), p, q, b, r)
+}
+
+/// [`block_anchors`] with the implementation `isa`.
+#[inline]
+#[allow(dead_code)]
+pub(crate) fn block_anchors_on(
+    isa: Isa,
+    p: [&mut [f64]; 2],
+    q: [&mut [f64]; 2],
+    b: [&[f64]; 2],
+    r: [&[f64]; 2],
+) {
+    block_anchors_level(checked(isa), p, q, b, r)
 }
 
 /// Steps per time block of the wave-component banks ([`recur_block`]), on every instruction
@@ -1146,23 +1267,20 @@ pub(crate) fn plant_update(phi: &[f64], gamma: &[f64], x: &[f64], u: [f64; 2], o
 // basis, `sim::stepper`): z ← e^{Λh} z + Γ_z u with Λ block diagonal, fused with the tracked
 // output rows `C_j V z` and the squared norm z·z.
 //
-// Layout: `coef` holds 4 arrays of `np` (a multiple of 4, here `padded(n)`): `a`, `b`, `g0`,
+// Layout: `coef` holds 4 arrays of `np` (a multiple of 8, here `padded(n)`): `a`, `b`, `g0`,
 // `g1`. Component `i` is updated as
 //     z'_i = fma(a_i, z_i, fma(b_i, z_{i^1}, fma(g0_i, u_0, g1_i · u_1)))
 // (`i^1` the other member of its pair: complex pairs occupy (2k, 2k+1); a real mode has
-// b_i = 0), from the old z only (a pair never straddles a group of 4, so the update runs in
-// place). Dot products (the tracked rows, the norm, `modal_dot`) use 4 lanes, lane `l`
-// accumulating `fma(c_i, z_i, acc)` over i ≡ l (mod 4) in increasing i, combined as
-// (l0 + l1) + (l2 + l3): the same bits on every instruction set and in the fused and the
-// stand-alone form.
+// b_i = 0), from the old z only (a pair never straddles a group of 8, so the update runs in
+// place). Dot products (the tracked rows, the norm, `modal_dot`) use the wave kernels' 8
+// lanes: lane `l` accumulates `fma(c_i, z_i, acc)` over i ≡ l (mod 8) in increasing i, and
+// the lanes combine as ((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7)): the same bits on
+// every instruction set and in the fused and the stand-alone form. (Four lanes until
+// 2026-12: eight halve the dependent fused multiply-adds of a row, and let AVX-512 take a
+// group of 8 in one register.)
 
 /// Lanes of the modal dot products.
-const MODAL_LANES: usize = 4;
-
-#[inline(always)]
-fn modal_combine(acc: &[f64; MODAL_LANES]) -> f64 {
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
+const MODAL_LANES: usize = LANES;
 
 fn modal_dot_base(c: &[f64], z: &[f64]) -> f64 {
     let mut acc = [0.0f64; MODAL_LANES];
@@ -1171,7 +1289,7 @@ fn modal_dot_base(c: &[f64], z: &[f64]) -> f64 {
             acc[l] = cc[l].mul_add(zz[l], acc[l]);
         }
     }
-    modal_combine(&acc)
+    combine(&acc)
 }
 
 fn modal_step_base(coef: &[f64], z: &mut [f64], u: [f64; 2], c: &[f64], cx: &mut [f64]) -> f64 {
@@ -1183,7 +1301,8 @@ fn modal_step_base(coef: &[f64], z: &mut [f64], u: [f64; 2], c: &[f64], cx: &mut
     let mut acc = [[0.0f64; MODAL_LANES]; 8];
     let mut nacc = [0.0f64; MODAL_LANES];
     for v in (0..np).step_by(MODAL_LANES) {
-        let old = [z[v], z[v + 1], z[v + 2], z[v + 3]];
+        let mut old = [0.0f64; MODAL_LANES];
+        old.copy_from_slice(&z[v..v + MODAL_LANES]);
         for l in 0..MODAL_LANES {
             let i = v + l;
             let t = g0[i].mul_add(u[0], g1[i] * u[1]);
@@ -1197,9 +1316,9 @@ fn modal_step_base(coef: &[f64], z: &mut [f64], u: [f64; 2], c: &[f64], cx: &mut
         }
     }
     for (o, aj) in cx.iter_mut().zip(&acc) {
-        *o = modal_combine(aj);
+        *o = combine(aj);
     }
-    modal_combine(&nacc)
+    combine(&nacc)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -1209,27 +1328,32 @@ mod modal_avx2 {
     /// (l0 + l1) + (l2 + l3) of a register.
     #[inline]
     #[target_feature(enable = "avx2,fma")]
-    fn reduce(a: __m256d) -> f64 {
+    fn reduce4(a: __m256d) -> f64 {
         let t = _mm256_add_pd(a, _mm256_permute_pd::<0b0101>(a));
         let u = _mm256_add_pd(t, _mm256_permute2f128_pd::<1>(t, t));
         _mm256_cvtsd_f64(u)
     }
 
+    /// The 8-lane combination of lanes 0-3 (`lo`) and 4-7 (`hi`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn reduce(lo: __m256d, hi: __m256d) -> f64 {
+        reduce4(lo) + reduce4(hi)
+    }
+
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn dot(c: &[f64], z: &[f64]) -> f64 {
         let n = c.len().min(z.len()) / MODAL_LANES * MODAL_LANES;
-        let mut acc = _mm256_setzero_pd();
+        let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
         for v in (0..n).step_by(MODAL_LANES) {
-            // SAFETY: v + 4 ≤ n ≤ both lengths.
+            // SAFETY: v + 8 ≤ n ≤ both lengths.
             unsafe {
-                acc = _mm256_fmadd_pd(
-                    _mm256_loadu_pd(c.as_ptr().add(v)),
-                    _mm256_loadu_pd(z.as_ptr().add(v)),
-                    acc,
-                );
+                let (pc, pz) = (c.as_ptr().add(v), z.as_ptr().add(v));
+                lo = _mm256_fmadd_pd(_mm256_loadu_pd(pc), _mm256_loadu_pd(pz), lo);
+                hi = _mm256_fmadd_pd(_mm256_loadu_pd(pc.add(4)), _mm256_loadu_pd(pz.add(4)), hi);
             }
         }
-        reduce(acc)
+        reduce(lo, hi)
     }
 
     #[target_feature(enable = "avx2,fma")]
@@ -1242,29 +1366,91 @@ mod modal_avx2 {
     ) -> f64 {
         let np = z.len();
         let (u0, u1) = (_mm256_set1_pd(u[0]), _mm256_set1_pd(u[1]));
-        let mut acc = [_mm256_setzero_pd(); M];
-        let mut nacc = _mm256_setzero_pd();
+        // Lanes 0-3 and 4-7 of each row's accumulator.
+        let mut acc = [[_mm256_setzero_pd(); 2]; M];
+        let mut nacc = [_mm256_setzero_pd(); 2];
         let (pa, pz, pc) = (coef.as_ptr(), z.as_mut_ptr(), c.as_ptr());
-        for v in (0..np).step_by(MODAL_LANES) {
-            // SAFETY: the caller checked coef ≥ 4 np, c ≥ M np and np % 4 == 0.
-            unsafe {
-                let zv = _mm256_loadu_pd(pz.add(v));
-                let zs = _mm256_permute_pd::<0b0101>(zv);
-                let t = _mm256_mul_pd(_mm256_loadu_pd(pa.add(3 * np + v)), u1);
-                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(2 * np + v)), u0, t);
-                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(np + v)), zs, t);
-                let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(v)), zv, t);
-                _mm256_storeu_pd(pz.add(v), t);
-                for (j, aj) in acc.iter_mut().enumerate() {
-                    *aj = _mm256_fmadd_pd(_mm256_loadu_pd(pc.add(j * np + v)), t, *aj);
+        for w in (0..np).step_by(MODAL_LANES) {
+            for half in 0..2 {
+                let v = w + 4 * half;
+                // SAFETY: the caller checked coef ≥ 4 np, c ≥ M np and np % 8 == 0.
+                unsafe {
+                    let zv = _mm256_loadu_pd(pz.add(v));
+                    let zs = _mm256_permute_pd::<0b0101>(zv);
+                    let t = _mm256_mul_pd(_mm256_loadu_pd(pa.add(3 * np + v)), u1);
+                    let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(2 * np + v)), u0, t);
+                    let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(np + v)), zs, t);
+                    let t = _mm256_fmadd_pd(_mm256_loadu_pd(pa.add(v)), zv, t);
+                    _mm256_storeu_pd(pz.add(v), t);
+                    for (j, aj) in acc.iter_mut().enumerate() {
+                        aj[half] =
+                            _mm256_fmadd_pd(_mm256_loadu_pd(pc.add(j * np + v)), t, aj[half]);
+                    }
+                    nacc[half] = _mm256_fmadd_pd(t, t, nacc[half]);
                 }
-                nacc = _mm256_fmadd_pd(t, t, nacc);
             }
         }
         for (o, aj) in cx.iter_mut().zip(acc) {
-            *o = reduce(aj);
+            *o = reduce(aj[0], aj[1]);
         }
-        reduce(nacc)
+        reduce(nacc[0], nacc[1])
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod modal_avx512 {
+    use super::*;
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn dot(c: &[f64], z: &[f64]) -> f64 {
+        let n = c.len().min(z.len()) / MODAL_LANES * MODAL_LANES;
+        let mut acc = _mm512_setzero_pd();
+        for v in (0..n).step_by(MODAL_LANES) {
+            // SAFETY: v + 8 ≤ n ≤ both lengths.
+            unsafe {
+                acc = _mm512_fmadd_pd(
+                    _mm512_loadu_pd(c.as_ptr().add(v)),
+                    _mm512_loadu_pd(z.as_ptr().add(v)),
+                    acc,
+                );
+            }
+        }
+        avx512::reduce(acc)
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn step<const M: usize>(
+        coef: &[f64],
+        z: &mut [f64],
+        u: [f64; 2],
+        c: &[f64],
+        cx: &mut [f64],
+    ) -> f64 {
+        let np = z.len();
+        let (u0, u1) = (_mm512_set1_pd(u[0]), _mm512_set1_pd(u[1]));
+        let mut acc = [_mm512_setzero_pd(); M];
+        let mut nacc = _mm512_setzero_pd();
+        let (pa, pz, pc) = (coef.as_ptr(), z.as_mut_ptr(), c.as_ptr());
+        for v in (0..np).step_by(MODAL_LANES) {
+            // SAFETY: the caller checked coef ≥ 4 np, c ≥ M np and np % 8 == 0.
+            unsafe {
+                let zv = _mm512_loadu_pd(pz.add(v));
+                let zs = _mm512_permute_pd::<0x55>(zv);
+                let t = _mm512_mul_pd(_mm512_loadu_pd(pa.add(3 * np + v)), u1);
+                let t = _mm512_fmadd_pd(_mm512_loadu_pd(pa.add(2 * np + v)), u0, t);
+                let t = _mm512_fmadd_pd(_mm512_loadu_pd(pa.add(np + v)), zs, t);
+                let t = _mm512_fmadd_pd(_mm512_loadu_pd(pa.add(v)), zv, t);
+                _mm512_storeu_pd(pz.add(v), t);
+                for (j, aj) in acc.iter_mut().enumerate() {
+                    *aj = _mm512_fmadd_pd(_mm512_loadu_pd(pc.add(j * np + v)), t, *aj);
+                }
+                nacc = _mm512_fmadd_pd(t, t, nacc);
+            }
+        }
+        for (o, aj) in cx.iter_mut().zip(acc) {
+            *o = avx512::reduce(aj);
+        }
+        avx512::reduce(nacc)
     }
 }
 
@@ -1281,11 +1467,28 @@ fn modal_step_level(
     let m = cx.len();
     assert!(
         np.is_multiple_of(MODAL_LANES) && coef.len() >= 4 * np && c.len() >= m * np && m <= 8,
-        "modal_step: z not padded to 4, coefficients or {m} tracked rows shorter than the layout"
+        "modal_step: z not padded to 8, coefficients or {m} tracked rows shorter than the layout"
     );
     #[cfg(target_arch = "x86_64")]
+    if level >= 3 {
+        // SAFETY: AVX-512F is present (level 3); lengths checked above.
+        return unsafe {
+            match m {
+                0 => modal_avx512::step::<0>(coef, z, u, c, cx),
+                1 => modal_avx512::step::<1>(coef, z, u, c, cx),
+                2 => modal_avx512::step::<2>(coef, z, u, c, cx),
+                3 => modal_avx512::step::<3>(coef, z, u, c, cx),
+                4 => modal_avx512::step::<4>(coef, z, u, c, cx),
+                5 => modal_avx512::step::<5>(coef, z, u, c, cx),
+                6 => modal_avx512::step::<6>(coef, z, u, c, cx),
+                7 => modal_avx512::step::<7>(coef, z, u, c, cx),
+                _ => modal_avx512::step::<8>(coef, z, u, c, cx),
+            }
+        };
+    }
+    #[cfg(target_arch = "x86_64")]
     if level >= 2 {
-        // SAFETY: AVX2 and FMA are present (levels 2 and 3); lengths checked above.
+        // SAFETY: AVX2 and FMA are present (level 2); lengths checked above.
         return unsafe {
             match m {
                 0 => modal_avx2::step::<0>(coef, z, u, c, cx),
@@ -1306,7 +1509,7 @@ fn modal_step_level(
 
 /// The modal plant update in place (layout and summation order in the comment above this
 /// section): `z ← e^{Λh} z + Γ_z u`, then `cx[j] ← Σ_i c[j np + i] z_i` for the `cx.len()`
-/// (≤ 8) packed rows of `c` (each of length `np = z.len()`, a multiple of 4) and the return
+/// (≤ 8) packed rows of `c` (each of length `np = z.len()`, a multiple of 8) and the return
 /// value `Σ_i z_i²`, all at the new z. Panics on a layout mismatch.
 #[inline]
 pub(crate) fn modal_step(
@@ -1319,8 +1522,7 @@ pub(crate) fn modal_step(
     modal_step_level(level(), coef, z, u, c, cx)
 }
 
-/// [`modal_step`] with the implementation `isa` (the baseline if not [`supported`]; AVX-512
-/// runs the AVX2 body).
+/// [`modal_step`] with the implementation `isa` (the baseline if not [`supported`]).
 #[inline]
 #[allow(dead_code)]
 pub(crate) fn modal_step_on(
@@ -1338,10 +1540,15 @@ pub(crate) fn modal_step_on(
 fn modal_dot_level(level: u8, c: &[f64], z: &[f64]) -> f64 {
     assert!(
         c.len() == z.len() && z.len().is_multiple_of(MODAL_LANES),
-        "modal_dot: lengths {} and {} (equal multiples of 4 expected)",
+        "modal_dot: lengths {} and {} (equal multiples of 8 expected)",
         c.len(),
         z.len()
     );
+    #[cfg(target_arch = "x86_64")]
+    if level >= 3 {
+        // SAFETY: AVX-512F is present; lengths checked.
+        return unsafe { modal_avx512::dot(c, z) };
+    }
     #[cfg(target_arch = "x86_64")]
     if level >= 2 {
         // SAFETY: AVX2 and FMA are present; lengths checked.
@@ -1352,7 +1559,7 @@ fn modal_dot_level(level: u8, c: &[f64], z: &[f64]) -> f64 {
 }
 
 /// `Σ_i c_i z_i` in the modal lane order: bitwise the value [`modal_step`] returns for the
-/// same row. Panics unless both lengths are the same multiple of 4.
+/// same row. Panics unless both lengths are the same multiple of 8.
 #[inline]
 pub(crate) fn modal_dot(c: &[f64], z: &[f64]) -> f64 {
     modal_dot_level(level(), c, z)

@@ -622,8 +622,14 @@ impl Bank {
         }
         self.cur = 0;
         if self.nc > 0 {
-            kernel::rotate(&mut self.p_re, &mut self.p_im, &self.blk_re, &self.blk_im);
-            self.refresh_q();
+            // p ← p e^{iω 16h} and q ← p e^{iωh} in one pass (the roundings of a rotation of
+            // p and of a rotated copy of it, as `refresh_q` forms q).
+            kernel::block_anchors(
+                [&mut self.p_re, &mut self.p_im],
+                [&mut self.q_re, &mut self.q_im],
+                [&self.blk_re, &self.blk_im],
+                [&self.rot_re, &self.rot_im],
+            );
             self.refresh_tracked();
         }
     }

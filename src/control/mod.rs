@@ -318,6 +318,23 @@ pub trait Controller: Send {
     fn update_into(&mut self, t: f64, dt: f64, y: &Measurement, out: &mut ActuatorDemand) {
         *out = self.update(t, dt, y);
     }
+    /// [`Controller::update_into`] that also writes the demand to `copy` (what a wrapper
+    /// holding the demand calls: an override writes both from the values it formed, where
+    /// reading `out` back right after it was stored entry by entry stalls the load on the
+    /// pending narrower stores). Default: `update_into`, then `*copy = *out`; an override
+    /// must give the same values.
+    #[inline]
+    fn update_into_copy(
+        &mut self,
+        t: f64,
+        dt: f64,
+        y: &Measurement,
+        out: &mut ActuatorDemand,
+        copy: &mut ActuatorDemand,
+    ) {
+        self.update_into(t, dt, y, out);
+        *copy = *out;
+    }
     /// Forget all internal state (integrators, filters, hold).
     fn reset(&mut self);
     /// Per-loop internals of the last sample, for logging (empty if the controller has none).
@@ -382,10 +399,16 @@ impl Controller for Passive {
 pub struct Sampled<C: Controller + ?Sized = dyn Controller> {
     period_s: f64,
     next_k: u64,
+    /// `next_k as f64` (exact while `next_k` < 2^53, where the next index may be formed
+    /// without a division, see `update_into`).
+    next_k_f: f64,
     /// `next_k T_s` (the due test's right side, formed when `next_k` changes).
     next_t_s: f64,
     /// `1e-9 T_s` (the due test's tolerance).
     tol_s: f64,
+    /// T_s within [1e-200, 1e200]: `m T_s` is then a normal number for every index
+    /// 1 ≤ m < 2^53 (the bound the division-free next index needs).
+    plain_period: bool,
     last_t: Option<f64>,
     held: ActuatorDemand,
     samples: u64,
@@ -400,8 +423,10 @@ impl<C: Controller + ?Sized> Sampled<C> {
             inner,
             period_s,
             next_k: 0,
+            next_k_f: 0.0,
             next_t_s: 0.0,
             tol_s: 1e-9 * period_s,
+            plain_period: (1e-200..=1e200).contains(&period_s),
             last_t: None,
             held: ActuatorDemand::zeros(n_actuators),
             samples: 0,
@@ -428,7 +453,37 @@ impl<C: Controller + ?Sized> Sampled<C> {
     #[inline]
     fn set_next_k(&mut self, k: u64) {
         self.next_k = k;
+        self.next_k_f = k as f64;
         self.next_t_s = k as f64 * self.period_s;
+    }
+
+    /// After a sample at `t`: the next index `max(floor(x/T_s) + 1, next_k + 1)` with
+    /// `x = t + 1e-9 T_s`, the next sample instant strictly after t.
+    ///
+    /// Usually that is `m = next_k + 1`, and a comparison shows it without the division:
+    /// with m < 2^53 and T_s plain, `fl(m T_s)` and `fl(fl(m T_s) c)` (c = 1 − 2^−40) carry a
+    /// relative rounding error ≤ 2^−53 each, so `x < fl(fl(m T_s) c)` gives
+    /// `x/T_s < m (1 − 2^−41)`, a number at least 2^11 half-units in the last place of m
+    /// below m; so `fl(x/T_s) < m` and the formula's floor is ≤ m − 1 (a negative x gives
+    /// 0, which the cast also gives). NaN and +∞ fail the comparison and take the division.
+    /// `fl(m T_s)` is then the due test's `m as f64 · T_s` (m exact as a float).
+    #[inline]
+    fn advance_after(&mut self, t: f64) {
+        const C: f64 = 1.0 - 1.0 / (1u64 << 40) as f64;
+        const EXACT: f64 = (1u64 << 53) as f64;
+        let x = t + self.tol_s;
+        let m_f = self.next_k_f + 1.0;
+        let mt = m_f * self.period_s;
+        if self.plain_period && m_f < EXACT && x < mt * C {
+            self.next_k += 1;
+            self.next_k_f = m_f;
+            self.next_t_s = mt;
+        } else {
+            // The float-to-integer cast truncates and saturates (NaN and negatives give 0),
+            // which for every quotient is `floor() as u64` without a call to `floor`.
+            let k = (x / self.period_s) as u64 + 1;
+            self.set_next_k(k.max(self.next_k + 1));
+        }
     }
 }
 
@@ -450,17 +505,12 @@ impl<C: Controller + ?Sized> Controller for Sampled<C> {
                 Some(last) => t - last,
                 None => self.period_s,
             };
-            // The demand goes to `out` first (what the loop reads next), the hold's copy is
-            // off that path.
-            self.inner.update_into(t, h, y, out);
-            self.held = *out;
+            // The demand goes to `out` (what the loop reads next) and to the hold, both
+            // written from the inner controller's values.
+            self.inner.update_into_copy(t, h, y, out, &mut self.held);
             self.last_t = Some(t);
             self.samples += 1;
-            // Next sample instant strictly after t: floor(q) + 1 with q = (t + tol)/T_s. The
-            // float-to-integer cast truncates and saturates (NaN and negatives give 0), which
-            // for every q is `q.floor() as u64` without a call to `floor`.
-            let k = ((t + self.tol_s) / self.period_s) as u64 + 1;
-            self.set_next_k(k.max(self.next_k + 1));
+            self.advance_after(t);
         } else {
             *out = self.held;
         }

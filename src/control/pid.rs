@@ -4,11 +4,28 @@
 //! measurement) is one compact record in a contiguous vector, and the per-actuator sums
 //! follow a flat list of loop indices formed once: no per-step zeroing of the demand or
 //! scattered read-modify-write adds into it.
+//!
+//! Three things a step does not do (none changes a bit):
+//!
+//! - **Idle loops** (all gains 0, zero bias, 0 within the output limits: a loop kept in a
+//!   scenario for later tuning) give exactly `+0.0` while their error and measurement
+//!   difference stay finite, and adding `+0.0` to a per-actuator sum that starts at `+0.0`
+//!   changes no bit; so such a loop only checks its measurement and keeps it as its previous
+//!   one, and the sums skip it (see [`Pid`] for the argument).
+//! - **Proportional loops** (`ki = kd = 0`, no back-calculation) keep their integrator and
+//!   derivative at +0 under the same condition, so their update is P, bias and clamp.
+//! - A non-finite error, difference or step sends every loop back to the full update until
+//!   a reset.
+//! - **Loop samples** ([`Controller::loops`], for logs) are not written per step: each loop
+//!   keeps the integral its output used, and the samples are formed from the loop state when
+//!   they are asked for (measured value = the previous measurement, the same operations for
+//!   error, P and output), once per update.
 
 use super::{ActuatorDemand, Controller, Measurement, Signal, SignalSet};
 use crate::actuators::MAX_ACTUATORS;
 use crate::error::InvalidInput;
 use crate::sim::LoopSample;
+use std::cell::{Cell, OnceCell};
 
 /// How a loop stops its integrator winding up while the output is limited.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +81,32 @@ enum Aw {
     Back(f64),
 }
 
+/// How a loop is updated while the controller is quiet (see [`Pid`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// All gains 0, bias ±0, 0 within the output limits: output `+0.0`, out of the sums.
+    Idle,
+    /// `ki = kd = 0` and no back-calculation: integrator and derivative stay +0, the output
+    /// is `clamp(b + P + 0 + 0)`.
+    Proportional,
+    /// The full update.
+    Full,
+}
+
+impl Kind {
+    fn of(s: &PidLoopSpec) -> Self {
+        let no_i_d = s.ki == 0.0 && s.kd == 0.0;
+        let zero_within = s.output_min_rad <= 0.0 && s.output_max_rad >= 0.0;
+        if no_i_d && s.kp == 0.0 && s.bias_rad == 0.0 && zero_within {
+            Self::Idle
+        } else if no_i_d && !matches!(s.anti_windup, AntiWindup::BackCalculation { .. }) {
+            Self::Proportional
+        } else {
+            Self::Full
+        }
+    }
+}
+
 /// One loop's constants and state, together (the hot record).
 #[derive(Debug, Clone, PartialEq)]
 struct HotLoop {
@@ -82,6 +125,10 @@ struct HotLoop {
     derivative: f64,
     y_prev: f64,
     started: bool,
+    /// The integral the last sample's output used (its loop sample's `i`).
+    i_prev: f64,
+    /// How the loop is updated while the controller is quiet.
+    kind: Kind,
     /// The step `h` the filter factors below were formed for (bits; NaN bits: none yet).
     h_bits: u64,
     /// `T_f/(T_f + h)` and `kd/(T_f + h)` for that `h` (the same divisions, done once per
@@ -111,6 +158,8 @@ impl HotLoop {
             derivative: 0.0,
             y_prev: 0.0,
             started: false,
+            i_prev: 0.0,
+            kind: Kind::of(s),
             h_bits: f64::NAN.to_bits(),
             fa: 0.0,
             fb: 0.0,
@@ -122,14 +171,16 @@ impl HotLoop {
         self.derivative = 0.0;
         self.y_prev = 0.0;
         self.started = false;
+        self.i_prev = 0.0;
         self.h_bits = f64::NAN.to_bits();
         self.fa = 0.0;
         self.fb = 0.0;
     }
 
-    /// One sample with step `h` (≥ 0): the output u, and the loop's internals into `out`.
+    /// One sample with step `h` (≥ 0): the output u (the loop sample follows from the state,
+    /// [`HotLoop::sample_into`]).
     #[inline(always)]
-    fn step(&mut self, h: f64, y: &Measurement, out: &mut LoopSample) -> f64 {
+    fn step(&mut self, h: f64, y: &Measurement) -> f64 {
         // A match on the signal kind (a predicted branch): the measurement goes straight from
         // its field into the loop, no copy on the way.
         let meas = y.signal(self.signal);
@@ -176,13 +227,56 @@ impl HotLoop {
             }
             Aw::Back(tt) => i + (di + h / tt * (u - v)),
         };
+        self.i_prev = i;
+        u
+    }
+
+    /// The first part of a quiet sample (an idle or proportional loop, see [`Pid`]): when
+    /// the error and the measurement difference are finite, the loop keeps the measurement
+    /// as its previous one (all the full update changes besides the output) and the error
+    /// is returned; None (nothing changed) otherwise.
+    #[inline(always)]
+    fn quiet_error(&mut self, y: &Measurement) -> Option<f64> {
+        let meas = y.signal(self.signal);
+        let e = self.setpoint - meas;
+        let dy = meas - self.y_prev;
+        if e.is_finite() && (dy.is_finite() || !self.started) {
+            self.y_prev = meas;
+            self.started = true;
+            Some(e)
+        } else {
+            None
+        }
+    }
+
+    /// The output of a proportional loop from its error (integrator and derivative +0):
+    /// the full update's `clamp(b + P + I + D)` with `I = D = +0`.
+    #[inline(always)]
+    fn proportional_output(&self, e: f64) -> f64 {
+        let v = self.bias + self.kp * e + 0.0 + 0.0;
+        v.clamp(self.lo, self.hi)
+    }
+
+    /// The loop sample of the last update, from the state: the measurement is `y_prev`, and
+    /// error, P and output are formed with the operations [`HotLoop::step`] used (so with
+    /// its bits); before the first update all zero.
+    fn sample_into(&self, out: &mut LoopSample) {
+        if !self.started {
+            (out.measured, out.error, out.p, out.i, out.d, out.output) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            return;
+        }
+        let meas = self.y_prev;
+        let e = self.setpoint - meas;
+        let p = self.kp * e;
+        let (i, d) = (self.i_prev, self.derivative);
+        let v = self.bias + p + i + d;
         out.measured = meas;
         out.error = e;
         out.p = p;
         out.i = i;
         out.d = d;
-        out.output = u;
-        u
+        out.output = v.clamp(self.lo, self.hi);
     }
 }
 
@@ -204,20 +298,86 @@ impl HotLoop {
 /// The demand of actuator k is `0 + u_a + u_b + …` over the loops driving it, in loop order
 /// (the order the outputs were always added in), actuators beyond [`MAX_ACTUATORS`] or
 /// driven by no loop get 0.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// ## Quiet loops
+///
+/// While every step h and every error e and measurement difference `y_k − y_{k−1}` so far
+/// were finite (the controller is *quiet*), a loop with `ki = kd = 0` keeps its integrator
+/// and derivative at +0: the integrator takes `0·h·e` = ±0 (clamping: the test `di > 0` /
+/// `di < 0` is false for ±0), so it stays +0 from its start at +0; the derivative is 0 at
+/// the first sample and then `D − 0·(y_k − y_{k−1})` = +0 − (±0) = +0 (the branch without
+/// divisions). Without back-calculation its output is then `clamp(b + P + 0 + 0)` and its
+/// update only that (a *proportional* loop). With `kp = 0` too, bias ±0 and
+/// `u_min ≤ 0 ≤ u_max` the output is `+0.0` (P = 0·e = ±0, `v = ((b + P) + I) + D` = +0,
+/// the clamp keeps it; with back-calculation the extra term is `h/T_t · (+0 − +0)` = +0),
+/// an *idle* loop. A per-actuator sum `0 + u_a + …` is never −0 (it starts at +0, and a sum
+/// is −0 only when both terms are −0), and `x + (+0.0)` is `x` for every other x
+/// (infinities and NaN included), so the sums leave idle loops out, and their update only
+/// checks e and the difference and keeps the measurement. `tests/control_quiet.rs` pins
+/// both against the full update. The first non-finite value sends every loop back to the
+/// full update until [`Controller::reset`].
 pub struct Pid {
     name: String,
     specs: Vec<PidLoopSpec>,
     hot: Vec<HotLoop>,
-    samples: Vec<LoopSample>,
-    /// Each loop's output of the current sample (scratch, no allocation per step).
+    /// The loop samples of the last update, formed from the loop state by the first
+    /// [`Controller::loops`] after it (empty until then).
+    samples: OnceCell<Vec<LoopSample>>,
+    /// The sample vector (names and signals set) while `samples` is empty.
+    spare: Cell<Vec<LoopSample>>,
+    /// Each loop's output of the current sample (scratch, no allocation per step; an idle
+    /// loop's entry stays +0.0 while the controller is quiet).
     u: Vec<f64>,
+    /// Indices of the idle, proportional and other loops ([`Kind`]).
+    idle: Vec<u32>,
+    proportional: Vec<u32>,
+    full: Vec<u32>,
+    /// True while the controller is quiet (see the type docs).
+    quiet: bool,
     /// The loops driving actuator k, in loop order (a loop listing k twice appears twice):
     /// `act_loops[act_start[k]..act_start[k + 1]]`.
     act_loops: Vec<u32>,
     act_start: [u32; MAX_ACTUATORS + 1],
+    /// The same without the idle loops (the sums while the controller is quiet).
+    busy_loops: Vec<u32>,
+    busy_start: [u32; MAX_ACTUATORS + 1],
     /// Entries of the demand (`n_actuators`, at most [`MAX_ACTUATORS`]).
     n_out: usize,
+}
+
+/// The loop samples with their names and signals, values zero.
+fn named_samples(specs: &[PidLoopSpec]) -> Vec<LoopSample> {
+    specs
+        .iter()
+        .map(|s| LoopSample {
+            name: s.name.clone(),
+            signal: s.signal.name(),
+            ..Default::default()
+        })
+        .collect()
+}
+
+/// The loops driving each of the first `n_out` actuators, in loop order, among the loops
+/// `keep` accepts: (flat list, start of actuator k's part).
+fn actuator_lists(
+    specs: &[PidLoopSpec],
+    n_out: usize,
+    keep: impl Fn(usize) -> bool,
+) -> (Vec<u32>, [u32; MAX_ACTUATORS + 1]) {
+    let mut list = Vec::new();
+    let mut start = [0u32; MAX_ACTUATORS + 1];
+    for k in 0..n_out {
+        for (l, s) in specs.iter().enumerate().filter(|&(l, _)| keep(l)) {
+            for _ in s.targets.iter().filter(|&&t| t == k) {
+                list.push(l as u32);
+            }
+        }
+        start[k + 1] = list.len() as u32;
+    }
+    for k in n_out..MAX_ACTUATORS {
+        start[k + 1] = start[k];
+    }
+    (list, start)
 }
 
 impl Pid {
@@ -280,43 +440,149 @@ impl Pid {
                 "fewer than 2^32 loops",
             ));
         }
-        let samples = specs
-            .iter()
-            .map(|s| LoopSample {
-                name: s.name.clone(),
-                signal: s.signal.name(),
-                ..Default::default()
-            })
-            .collect();
         let n_out = n_actuators.min(MAX_ACTUATORS);
-        let mut act_loops = Vec::new();
-        let mut act_start = [0u32; MAX_ACTUATORS + 1];
-        for k in 0..n_out {
-            for (l, s) in specs.iter().enumerate() {
-                for _ in s.targets.iter().filter(|&&t| t == k) {
-                    act_loops.push(l as u32);
-                }
-            }
-            act_start[k + 1] = act_loops.len() as u32;
-        }
-        for k in n_out..MAX_ACTUATORS {
-            act_start[k + 1] = act_start[k];
-        }
+        let hot: Vec<HotLoop> = specs.iter().map(HotLoop::new).collect();
+        let (act_loops, act_start) = actuator_lists(&specs, n_out, |_| true);
+        let (busy_loops, busy_start) = actuator_lists(&specs, n_out, |l| hot[l].kind != Kind::Idle);
+        let of_kind = |k: Kind| -> Vec<u32> {
+            (0..hot.len() as u32)
+                .filter(|&l| hot[l as usize].kind == k)
+                .collect()
+        };
+        let (idle, proportional, full) = (
+            of_kind(Kind::Idle),
+            of_kind(Kind::Proportional),
+            of_kind(Kind::Full),
+        );
         Ok(Self {
             name: name.into(),
-            hot: specs.iter().map(HotLoop::new).collect(),
             u: vec![0.0; specs.len()],
+            samples: OnceCell::new(),
+            spare: Cell::new(named_samples(&specs)),
             specs,
-            samples,
+            hot,
+            idle,
+            proportional,
+            full,
+            quiet: true,
             act_loops,
             act_start,
+            busy_loops,
+            busy_start,
             n_out,
         })
+    }
+
+    /// One sample of every loop with step `dt`: the demand.
+    #[inline(always)]
+    fn step_all(&mut self, dt: f64, y: &Measurement) -> ActuatorDemand {
+        let h = dt.max(0.0);
+        // The samples of the previous update (if they were formed) are stale now.
+        if let Some(s) = self.samples.take() {
+            *self.spare.get_mut() = s;
+        }
+        if self.quiet && h.is_finite() {
+            // Each loop's update reads only its own state and the measurement, so the
+            // order of the loops is free. A loop that finds a non-finite error or
+            // difference takes the full update (its state is exact so far), and so does
+            // every loop from the next sample on.
+            for &l in &self.idle {
+                let l = l as usize;
+                if self.hot[l].quiet_error(y).is_none() {
+                    self.quiet = false;
+                    self.u[l] = self.hot[l].step(h, y);
+                }
+            }
+            for &l in &self.proportional {
+                let l = l as usize;
+                self.u[l] = match self.hot[l].quiet_error(y) {
+                    Some(e) => self.hot[l].proportional_output(e),
+                    None => {
+                        self.quiet = false;
+                        self.hot[l].step(h, y)
+                    }
+                };
+            }
+            for &l in &self.full {
+                let l = l as usize;
+                self.u[l] = self.hot[l].step(h, y);
+            }
+        } else {
+            self.quiet = false;
+            for (l, u) in self.hot.iter_mut().zip(self.u.iter_mut()) {
+                *u = l.step(h, y);
+            }
+        }
+        let (list, start) = if self.quiet {
+            (&self.busy_loops, &self.busy_start)
+        } else {
+            (&self.act_loops, &self.act_start)
+        };
+        let mut angles = [0.0; MAX_ACTUATORS];
+        for (k, a) in angles.iter_mut().enumerate().take(self.n_out) {
+            let (lo, hi) = (start[k] as usize, start[k + 1] as usize);
+            let mut d = 0.0;
+            for &l in &list[lo..hi] {
+                d += self.u[l as usize];
+            }
+            *a = d;
+        }
+        ActuatorDemand {
+            angles_rad: angles,
+            len: self.n_out,
+        }
     }
 
     /// The loop specifications.
     pub fn specs(&self) -> &[PidLoopSpec] {
         &self.specs
+    }
+}
+
+impl Clone for Pid {
+    fn clone(&self) -> Self {
+        // The samples follow from the loop state, so the clone forms its own.
+        Self {
+            name: self.name.clone(),
+            specs: self.specs.clone(),
+            hot: self.hot.clone(),
+            samples: OnceCell::new(),
+            spare: Cell::new(named_samples(&self.specs)),
+            u: self.u.clone(),
+            idle: self.idle.clone(),
+            proportional: self.proportional.clone(),
+            full: self.full.clone(),
+            quiet: self.quiet,
+            act_loops: self.act_loops.clone(),
+            act_start: self.act_start,
+            busy_loops: self.busy_loops.clone(),
+            busy_start: self.busy_start,
+            n_out: self.n_out,
+        }
+    }
+}
+
+impl PartialEq for Pid {
+    /// Same name, loops, loop states and demand size (the samples follow from the states).
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+            && self.specs == other.specs
+            && self.hot == other.hot
+            && self.u == other.u
+            && self.quiet == other.quiet
+            && self.n_out == other.n_out
+    }
+}
+
+impl std::fmt::Debug for Pid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Pid")
+            .field("name", &self.name)
+            .field("specs", &self.specs)
+            .field("hot", &self.hot)
+            .field("quiet", &self.quiet)
+            .field("n_out", &self.n_out)
+            .finish_non_exhaustive()
     }
 }
 
@@ -333,46 +599,42 @@ impl Controller for Pid {
 
     #[inline]
     fn update_into(&mut self, _t: f64, dt: f64, y: &Measurement, demand: &mut ActuatorDemand) {
-        let h = dt.max(0.0);
-        for ((l, s), u) in self
-            .hot
-            .iter_mut()
-            .zip(self.samples.iter_mut())
-            .zip(self.u.iter_mut())
-        {
-            *u = l.step(h, y, s);
-        }
-        let mut angles = [0.0; MAX_ACTUATORS];
-        for (k, a) in angles.iter_mut().enumerate().take(self.n_out) {
-            let (lo, hi) = (self.act_start[k] as usize, self.act_start[k + 1] as usize);
-            let mut d = 0.0;
-            for &l in &self.act_loops[lo..hi] {
-                d += self.u[l as usize];
-            }
-            *a = d;
-        }
-        *demand = ActuatorDemand {
-            angles_rad: angles,
-            len: self.n_out,
-        };
+        *demand = self.step_all(dt, y);
+    }
+
+    #[inline]
+    fn update_into_copy(
+        &mut self,
+        _t: f64,
+        dt: f64,
+        y: &Measurement,
+        out: &mut ActuatorDemand,
+        copy: &mut ActuatorDemand,
+    ) {
+        let d = self.step_all(dt, y);
+        *out = d;
+        *copy = d;
     }
 
     fn reset(&mut self) {
         for l in &mut self.hot {
             l.reset();
         }
-        for s in &mut self.samples {
-            let (name, signal) = (std::mem::take(&mut s.name), std::mem::take(&mut s.signal));
-            *s = LoopSample {
-                name,
-                signal,
-                ..Default::default()
-            };
+        self.u.fill(0.0);
+        self.quiet = true;
+        if let Some(s) = self.samples.take() {
+            *self.spare.get_mut() = s;
         }
     }
 
     fn loops(&self) -> &[LoopSample] {
-        &self.samples
+        self.samples.get_or_init(|| {
+            let mut v = self.spare.take();
+            for (l, s) in self.hot.iter().zip(v.iter_mut()) {
+                l.sample_into(s);
+            }
+            v
+        })
     }
 
     fn signals(&self) -> SignalSet {

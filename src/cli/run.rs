@@ -19,7 +19,7 @@ use ridecontrol::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
 use ridecontrol::scenario::run::{prepare_run, PrepareError, RunSettings};
 use ridecontrol::scenario::{Scenario, ScenarioFile};
 use ridecontrol::sim::{
-    NullObserver, Observer, ObserverError, Sample, SampleDetail, SimError, Simulation, Stepper, Tee,
+    Observer, ObserverError, Sample, SampleDetail, SimError, Simulation, Stepper, Tee,
 };
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -327,21 +327,27 @@ pub fn run(args: RunArgs) -> CmdResult {
         count: 0,
     };
     let t0 = Instant::now();
-    let result = {
-        let mut null = NullObserver;
-        let second: &mut dyn Observer = match logger.as_mut() {
-            Some(l) => l,
-            None => &mut null,
-        };
-        let mut inner = Tee {
-            first: second,
-            second: &mut progress,
-        };
-        let mut tee = Tee {
-            first: &mut metrics,
-            second: &mut inner,
-        };
-        sim.run_with(&mut hook, &mut tee)
+    // The observers as concrete types (each `record` inlined into the loop): metrics,
+    // the log if any, progress, in that order.
+    let result = match logger.as_mut() {
+        Some(log) => {
+            let mut inner = Tee {
+                first: log,
+                second: &mut progress,
+            };
+            let mut tee = Tee {
+                first: &mut metrics,
+                second: &mut inner,
+            };
+            sim.run_with(&mut hook, &mut tee)
+        }
+        None => {
+            let mut tee = Tee {
+                first: &mut metrics,
+                second: &mut progress,
+            };
+            sim.run_with(&mut hook, &mut tee)
+        }
     };
     let wall = t0.elapsed().as_secs_f64();
     let summary = metrics.summary();

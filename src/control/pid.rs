@@ -602,7 +602,7 @@ impl Controller for Pid {
         *demand = self.step_all(dt, y);
     }
 
-    #[inline]
+    #[inline(always)]
     fn update_into_copy(
         &mut self,
         _t: f64,

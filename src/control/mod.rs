@@ -400,7 +400,7 @@ pub struct Sampled<C: Controller + ?Sized = dyn Controller> {
     period_s: f64,
     next_k: u64,
     /// `next_k as f64` (exact while `next_k` < 2^53, where the next index may be formed
-    /// without a division, see `update_into`).
+    /// without a division, see `advance_after`).
     next_k_f: f64,
     /// `next_k T_s` (the due test's right side, formed when `next_k` changes).
     next_t_s: f64,
@@ -463,9 +463,11 @@ impl<C: Controller + ?Sized> Sampled<C> {
     /// Usually that is `m = next_k + 1`, and a comparison shows it without the division:
     /// with m < 2^53 and T_s plain, `fl(m T_s)` and `fl(fl(m T_s) c)` (c = 1 − 2^−40) carry a
     /// relative rounding error ≤ 2^−53 each, so `x < fl(fl(m T_s) c)` gives
-    /// `x/T_s < m (1 − 2^−41)`, a number at least 2^11 half-units in the last place of m
-    /// below m; so `fl(x/T_s) < m` and the formula's floor is ≤ m − 1 (a negative x gives
-    /// 0, which the cast also gives). NaN and +∞ fail the comparison and take the division.
+    /// `x/T_s < m (1 − 2^−41)`, at least 2^11 units in the last place of m below m; so
+    /// `fl(x/T_s) < m` and the formula's floor is ≤ m − 1 (a negative x, −∞ included, gives
+    /// 0 in the cast, and `max` then m). NaN and +∞ fail the comparison and take the
+    /// division (test `sampled_next_index_is_the_documented_formula_for_extreme_periods_and_times`
+    /// in `tests/control_quiet.rs`, which also fails for c = 1).
     /// `fl(m T_s)` is then the due test's `m as f64 · T_s` (m exact as a float).
     #[inline]
     fn advance_after(&mut self, t: f64) {

@@ -5,7 +5,7 @@
 //! follow a flat list of loop indices formed once: no per-step zeroing of the demand or
 //! scattered read-modify-write adds into it.
 //!
-//! Three things a step does not do (none changes a bit):
+//! What a step leaves out (none of it changes a bit):
 //!
 //! - **Idle loops** (all gains 0, zero bias, 0 within the output limits: a loop kept in a
 //!   scenario for later tuning) give exactly `+0.0` while their error and measurement
@@ -14,12 +14,13 @@
 //!   one, and the sums skip it (see [`Pid`] for the argument).
 //! - **Proportional loops** (`ki = kd = 0`, no back-calculation) keep their integrator and
 //!   derivative at +0 under the same condition, so their update is P, bias and clamp.
-//! - A non-finite error, difference or step sends every loop back to the full update until
-//!   a reset.
 //! - **Loop samples** ([`Controller::loops`], for logs) are not written per step: each loop
 //!   keeps the integral its output used, and the samples are formed from the loop state when
 //!   they are asked for (measured value = the previous measurement, the same operations for
 //!   error, P and output), once per update.
+//!
+//! A non-finite error, difference or step sends every loop back to the full update until a
+//! reset.
 
 use super::{ActuatorDemand, Controller, Measurement, Signal, SignalSet};
 use crate::actuators::MAX_ACTUATORS;
@@ -328,10 +329,6 @@ pub struct Pid {
     /// Each loop's output of the current sample (scratch, no allocation per step; an idle
     /// loop's entry stays +0.0 while the controller is quiet).
     u: Vec<f64>,
-    /// Indices of the idle, proportional and other loops ([`Kind`]).
-    idle: Vec<u32>,
-    proportional: Vec<u32>,
-    full: Vec<u32>,
     /// True while the controller is quiet (see the type docs).
     quiet: bool,
     /// The loops driving actuator k, in loop order (a loop listing k twice appears twice):
@@ -444,16 +441,6 @@ impl Pid {
         let hot: Vec<HotLoop> = specs.iter().map(HotLoop::new).collect();
         let (act_loops, act_start) = actuator_lists(&specs, n_out, |_| true);
         let (busy_loops, busy_start) = actuator_lists(&specs, n_out, |l| hot[l].kind != Kind::Idle);
-        let of_kind = |k: Kind| -> Vec<u32> {
-            (0..hot.len() as u32)
-                .filter(|&l| hot[l as usize].kind == k)
-                .collect()
-        };
-        let (idle, proportional, full) = (
-            of_kind(Kind::Idle),
-            of_kind(Kind::Proportional),
-            of_kind(Kind::Full),
-        );
         Ok(Self {
             name: name.into(),
             u: vec![0.0; specs.len()],
@@ -461,9 +448,6 @@ impl Pid {
             spare: Cell::new(named_samples(&specs)),
             specs,
             hot,
-            idle,
-            proportional,
-            full,
             quiet: true,
             act_loops,
             act_start,
@@ -482,30 +466,29 @@ impl Pid {
             *self.spare.get_mut() = s;
         }
         if self.quiet && h.is_finite() {
-            // Each loop's update reads only its own state and the measurement, so the
-            // order of the loops is free. A loop that finds a non-finite error or
-            // difference takes the full update (its state is exact so far), and so does
-            // every loop from the next sample on.
-            for &l in &self.idle {
-                let l = l as usize;
-                if self.hot[l].quiet_error(y).is_none() {
-                    self.quiet = false;
-                    self.u[l] = self.hot[l].step(h, y);
-                }
-            }
-            for &l in &self.proportional {
-                let l = l as usize;
-                self.u[l] = match self.hot[l].quiet_error(y) {
-                    Some(e) => self.hot[l].proportional_output(e),
-                    None => {
-                        self.quiet = false;
-                        self.hot[l].step(h, y)
+            // A loop that finds a non-finite error or difference takes the full update (its
+            // state is exact so far), and so does every loop from the next sample on (each
+            // loop's update reads only its own state and the measurement). An idle loop's
+            // output entry stays +0.0.
+            for (l, u) in self.hot.iter_mut().zip(self.u.iter_mut()) {
+                match l.kind {
+                    Kind::Idle => {
+                        if l.quiet_error(y).is_none() {
+                            self.quiet = false;
+                            *u = l.step(h, y);
+                        }
                     }
-                };
-            }
-            for &l in &self.full {
-                let l = l as usize;
-                self.u[l] = self.hot[l].step(h, y);
+                    Kind::Proportional => {
+                        *u = match l.quiet_error(y) {
+                            Some(e) => l.proportional_output(e),
+                            None => {
+                                self.quiet = false;
+                                l.step(h, y)
+                            }
+                        }
+                    }
+                    Kind::Full => *u = l.step(h, y),
+                }
             }
         } else {
             self.quiet = false;
@@ -549,9 +532,6 @@ impl Clone for Pid {
             samples: OnceCell::new(),
             spare: Cell::new(named_samples(&self.specs)),
             u: self.u.clone(),
-            idle: self.idle.clone(),
-            proportional: self.proportional.clone(),
-            full: self.full.clone(),
             quiet: self.quiet,
             act_loops: self.act_loops.clone(),
             act_start: self.act_start,

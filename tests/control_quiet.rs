@@ -304,18 +304,24 @@ fn step_of(k: u32) -> f64 {
     }
 }
 
-/// Run `pid` and the reference over `measurements`, comparing demand and samples each step.
-fn compare(pid: &mut Pid, reference: &mut Reference, measurements: &[(f64, Measurement)]) {
+/// Run `pid` and the reference over `measurements`, comparing demand and samples each step
+/// (`name` labels the failure).
+fn compare(
+    name: &str,
+    pid: &mut Pid,
+    reference: &mut Reference,
+    measurements: &[(f64, Measurement)],
+) {
     let mut out = ActuatorDemand::zeros(reference.n);
     for (k, (h, m)) in measurements.iter().enumerate() {
         let want = reference.update(*h, m);
         pid.update_into(m.t_s, *h, m, &mut out);
-        assert_eq!(bits(&out), want, "demand at sample {k}");
+        assert_eq!(bits(&out), want, "{name}: demand at sample {k}");
         for (l, (got, want)) in pid.loops().iter().zip(&reference.samples).enumerate() {
             assert_eq!(
                 sample_bits(got),
                 want.map(f64::to_bits),
-                "loop {l} sample {k}"
+                "{name}: loop {l} sample {k}"
             );
         }
     }
@@ -334,11 +340,11 @@ fn quiet_loops_give_the_full_updates_bits() {
                 (step_of(k), measurement(&mut rng, k, scale))
             })
             .collect();
-        compare(&mut pid, &mut reference, &ms);
+        compare("", &mut pid, &mut reference, &ms);
         // After a reset, the same from the start (the quiet path is back).
         pid.reset();
         let mut reference = Reference::new(&specs, n);
-        compare(&mut pid, &mut reference, &ms[..2000]);
+        compare("", &mut pid, &mut reference, &ms[..2000]);
     }
 }
 
@@ -385,19 +391,7 @@ fn non_finite_or_overflowing_values_end_the_quiet_path_with_the_same_bits() {
                 (0.01, m)
             })
             .collect();
-        let mut out = ActuatorDemand::zeros(5);
-        for (k, (h, m)) in ms.iter().enumerate() {
-            let want = reference.update(*h, m);
-            pid.update_into(m.t_s, *h, m, &mut out);
-            assert_eq!(bits(&out), want, "{name}: demand at sample {k}");
-            for (l, (got, want)) in pid.loops().iter().zip(&reference.samples).enumerate() {
-                assert_eq!(
-                    sample_bits(got),
-                    want.map(f64::to_bits),
-                    "{name}: loop {l} sample {k}"
-                );
-            }
-        }
+        compare(name, &mut pid, &mut reference, &ms);
     }
     // An infinite step (0·∞ in the integrators) likewise.
     let mut rng = Rng::new(4);
@@ -409,7 +403,7 @@ fn non_finite_or_overflowing_values_end_the_quiet_path_with_the_same_bits() {
             (h, measurement(&mut rng, k, 1.0))
         })
         .collect();
-    compare(&mut pid, &mut reference, &ms);
+    compare("", &mut pid, &mut reference, &ms);
 }
 
 #[test]

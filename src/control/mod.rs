@@ -399,9 +399,6 @@ impl Controller for Passive {
 pub struct Sampled<C: Controller + ?Sized = dyn Controller> {
     period_s: f64,
     next_k: u64,
-    /// `next_k as f64` (exact while `next_k` < 2^53, where the next index may be formed
-    /// without a division, see `advance_after`).
-    next_k_f: f64,
     /// `next_k T_s` (the due test's right side, formed when `next_k` changes).
     next_t_s: f64,
     /// `1e-9 T_s` (the due test's tolerance).
@@ -423,7 +420,6 @@ impl<C: Controller + ?Sized> Sampled<C> {
             inner,
             period_s,
             next_k: 0,
-            next_k_f: 0.0,
             next_t_s: 0.0,
             tol_s: 1e-9 * period_s,
             plain_period: (1e-200..=1e200).contains(&period_s),
@@ -453,7 +449,6 @@ impl<C: Controller + ?Sized> Sampled<C> {
     #[inline]
     fn set_next_k(&mut self, k: u64) {
         self.next_k = k;
-        self.next_k_f = k as f64;
         self.next_t_s = k as f64 * self.period_s;
     }
 
@@ -474,11 +469,11 @@ impl<C: Controller + ?Sized> Sampled<C> {
         const C: f64 = 1.0 - 1.0 / (1u64 << 40) as f64;
         const EXACT: f64 = (1u64 << 53) as f64;
         let x = t + self.tol_s;
-        let m_f = self.next_k_f + 1.0;
+        // Exact below 2^53; from there on the test below fails whatever the rounding.
+        let m_f = (self.next_k + 1) as f64;
         let mt = m_f * self.period_s;
         if self.plain_period && m_f < EXACT && x < mt * C {
             self.next_k += 1;
-            self.next_k_f = m_f;
             self.next_t_s = mt;
         } else {
             // The float-to-integer cast truncates and saturates (NaN and negatives give 0),

@@ -259,9 +259,7 @@ fn rotate_scalar(pr: &mut [f64], pi: &mut [f64], rr: &[f64], ri: &[f64]) {
     let n = pr.len().min(pi.len()).min(rr.len()).min(ri.len());
     let (pr, pi, rr, ri) = (&mut pr[..n], &mut pi[..n], &rr[..n], &ri[..n]);
     for i in 0..n {
-        let (x, y) = (pr[i], pi[i]);
-        pr[i] = x.mul_add(rr[i], -(y * ri[i]));
-        pi[i] = x.mul_add(ri[i], y * rr[i]);
+        (pr[i], pi[i]) = rot_scalar(pr[i], pi[i], rr[i], ri[i]);
     }
 }
 
@@ -1469,39 +1467,32 @@ fn modal_step_level(
         np.is_multiple_of(MODAL_LANES) && coef.len() >= 4 * np && c.len() >= m * np && m <= 8,
         "modal_step: z not padded to 8, coefficients or {m} tracked rows shorter than the layout"
     );
+    // The row count as a const generic (the accumulators stay in registers).
     #[cfg(target_arch = "x86_64")]
-    if level >= 3 {
-        // SAFETY: AVX-512F is present (level 3); lengths checked above.
-        return unsafe {
+    macro_rules! by_rows {
+        ($body:ident) => {
             match m {
-                0 => modal_avx512::step::<0>(coef, z, u, c, cx),
-                1 => modal_avx512::step::<1>(coef, z, u, c, cx),
-                2 => modal_avx512::step::<2>(coef, z, u, c, cx),
-                3 => modal_avx512::step::<3>(coef, z, u, c, cx),
-                4 => modal_avx512::step::<4>(coef, z, u, c, cx),
-                5 => modal_avx512::step::<5>(coef, z, u, c, cx),
-                6 => modal_avx512::step::<6>(coef, z, u, c, cx),
-                7 => modal_avx512::step::<7>(coef, z, u, c, cx),
-                _ => modal_avx512::step::<8>(coef, z, u, c, cx),
+                0 => $body::step::<0>(coef, z, u, c, cx),
+                1 => $body::step::<1>(coef, z, u, c, cx),
+                2 => $body::step::<2>(coef, z, u, c, cx),
+                3 => $body::step::<3>(coef, z, u, c, cx),
+                4 => $body::step::<4>(coef, z, u, c, cx),
+                5 => $body::step::<5>(coef, z, u, c, cx),
+                6 => $body::step::<6>(coef, z, u, c, cx),
+                7 => $body::step::<7>(coef, z, u, c, cx),
+                _ => $body::step::<8>(coef, z, u, c, cx),
             }
         };
     }
     #[cfg(target_arch = "x86_64")]
+    if level >= 3 {
+        // SAFETY: AVX-512F is present (level 3); lengths checked above.
+        return unsafe { by_rows!(modal_avx512) };
+    }
+    #[cfg(target_arch = "x86_64")]
     if level >= 2 {
         // SAFETY: AVX2 and FMA are present (level 2); lengths checked above.
-        return unsafe {
-            match m {
-                0 => modal_avx2::step::<0>(coef, z, u, c, cx),
-                1 => modal_avx2::step::<1>(coef, z, u, c, cx),
-                2 => modal_avx2::step::<2>(coef, z, u, c, cx),
-                3 => modal_avx2::step::<3>(coef, z, u, c, cx),
-                4 => modal_avx2::step::<4>(coef, z, u, c, cx),
-                5 => modal_avx2::step::<5>(coef, z, u, c, cx),
-                6 => modal_avx2::step::<6>(coef, z, u, c, cx),
-                7 => modal_avx2::step::<7>(coef, z, u, c, cx),
-                _ => modal_avx2::step::<8>(coef, z, u, c, cx),
-            }
-        };
+        return unsafe { by_rows!(modal_avx2) };
     }
     let _ = level;
     modal_step_base(coef, z, u, c, cx)

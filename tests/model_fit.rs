@@ -421,3 +421,71 @@ fn vertical_motion_at_a_point_follows_rigid_body_kinematics() {
     assert!((y[vel] - iw * s).norm() < 1e-9 * (iw * s).norm());
     assert!((y[acc] - iw * iw * s).norm() < 1e-9 * (iw * iw * s).norm());
 }
+
+/// A strip database of implausible magnitude (a 3e9 m Wigley hull, tests/data/pathological/)
+/// on which the kernel fit once ran for more than 5 minutes in an unbounded Schur iteration:
+/// every eigenvalue and SVD call of the fit is now bounded, so the plant builder returns an
+/// error. The 120 s guard only turns a hang into a failure (it is not a speed target).
+#[test]
+fn a_database_of_implausible_magnitude_is_refused_instead_of_hanging() {
+    let path = format!(
+        "{}/tests/data/pathological/wigley3_length_3e9m.hydro.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let db: ridecontrol::hydro::HydroDatabase =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert!(db.length_m > 1e9);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let r = ridecontrol::model::fluid_memory_targeted(
+            &db,
+            &FitOptions::default(),
+            ridecontrol::model::PLANT_R2_TARGET,
+            &[],
+        );
+        let _ = tx.send(r.map(|(_, rep)| rep.n_states));
+    });
+    let r = rx
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .expect("the fit did not return within 120 s");
+    let e = r.expect_err("a plant from a 3e9 m hull");
+    println!("{e}");
+    assert!(
+        matches!(e, ModelError::Fit(_) | ModelError::NotPassive { .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn bounded_eigenvalues_match_nalgebra_bit_for_bit() {
+    // the bounded Schur iteration is the same arithmetic as complex_eigenvalues()
+    let m = nalgebra::DMatrix::<f64>::from_fn(9, 9, |i, j| {
+        ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == j { 0.5 } else { 0.0 }
+    });
+    let plant_like = ridecontrol::model::Plant {
+        kind: ridecontrol::model::PlantKind::FluidMemory,
+        a: m.clone(),
+        b: nalgebra::DMatrix::zeros(9, 2),
+        c: nalgebra::DMatrix::zeros(1, 9),
+        d: nalgebra::DMatrix::zeros(1, 2),
+        state_names: vec![],
+        input_names: vec![],
+        output_names: vec![],
+        points: vec![],
+        speed_mps: 0.0,
+        mass_matrix: [[1.0, 0.0], [0.0, 1.0]],
+        restoring: [[1.0, 0.0], [0.0, 1.0]],
+    };
+    let want: Vec<Complex64> = m.complex_eigenvalues().iter().copied().collect();
+    let got = plant_like.try_poles().unwrap();
+    assert_eq!(want.len(), got.len());
+    for (w, g) in want.iter().zip(&got) {
+        assert_eq!(w.re.to_bits(), g.re.to_bits());
+        assert_eq!(w.im.to_bits(), g.im.to_bits());
+    }
+    // a non-finite matrix is refused, and counts as unstable
+    let mut bad = plant_like.clone();
+    bad.a[(2, 3)] = f64::NAN;
+    assert!(bad.try_poles().is_none());
+    assert_eq!(bad.max_pole_real(), f64::INFINITY);
+}

@@ -311,6 +311,24 @@ pub enum FitError {
         /// Its passivity margin.
         best_min_re: f64,
     },
+    /// No order produced a model at all: at every order the pole identification failed (an
+    /// eigenvalue or SVD iteration reached its cap, or a least-squares system was singular or
+    /// not finite). Data of implausible magnitude (a hull of 3e9 m) end here instead of
+    /// looping.
+    #[error(
+        "kernel `{kernel}`: no fit of order {min_order}..={max_order} could be computed: the pole \
+         identification failed at every order (an eigenvalue or SVD iteration did not converge \
+         within its cap, or the least-squares systems were singular); check that the data are \
+         of plausible magnitude"
+    )]
+    NoModel {
+        /// Kernel name.
+        kernel: String,
+        /// Lowest order tried.
+        min_order: usize,
+        /// Highest order tried.
+        max_order: usize,
+    },
 }
 
 /// Dense log grid from ω_min/10 to 10 ω_max used for passivity and low-frequency checks.
@@ -357,11 +375,36 @@ fn poly_from_roots(roots: &[Complex64]) -> Vec<f64> {
     c.iter().map(|z| z.re).collect()
 }
 
-/// Roots of the monic polynomial s^n + Σ q_k s^k (companion eigenvalues).
-fn roots(q: &[f64]) -> Vec<Complex64> {
+/// Iteration cap of the Schur (shifted QR) iteration for an n × n matrix: 30 · max(10, n)
+/// sweeps, the rule of LAPACK's `dhseqr`. nalgebra's `complex_eigenvalues()` has no cap and
+/// never returns on some matrices (a vector fit of the strip data of a 3e9 m hull ran for more
+/// than 5 minutes in it).
+pub(crate) fn schur_max_iterations(n: usize) -> usize {
+    30 * n.max(10)
+}
+
+/// Eigenvalues of a real square matrix by the Schur decomposition with the iteration cap
+/// [`schur_max_iterations`]; `None` when the matrix holds a non-finite number or the iteration
+/// does not converge within the cap. Same tolerance (machine epsilon) and same arithmetic as
+/// nalgebra's `complex_eigenvalues()`, so a converging case gives the same bits.
+pub(crate) fn eigenvalues_bounded(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
+    if m.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let n = m.nrows();
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, schur_max_iterations(n))?;
+    let e: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
+    e.iter()
+        .all(|z| z.re.is_finite() && z.im.is_finite())
+        .then_some(e)
+}
+
+/// Roots of the monic polynomial s^n + Σ q_k s^k (companion eigenvalues); `None` when the
+/// bounded eigenvalue iteration fails.
+fn roots(q: &[f64]) -> Option<Vec<Complex64>> {
     let n = q.len();
     if n == 0 {
-        return vec![];
+        return Some(vec![]);
     }
     let mut comp = DMatrix::<f64>::zeros(n, n);
     for i in 1..n {
@@ -370,7 +413,7 @@ fn roots(q: &[f64]) -> Vec<Complex64> {
     for i in 0..n {
         comp[(i, n - 1)] = -q[i];
     }
-    comp.complex_eigenvalues().iter().copied().collect()
+    eigenvalues_bounded(comp)
 }
 
 struct Data<'a> {
@@ -401,7 +444,7 @@ const SVD_MAX_ITERATIONS: usize = 10_000;
 /// singular values below 1e-14 of the largest dropped, and an iteration cap. `None` when the
 /// system holds a non-finite number, the SVD does not converge within the cap, or the
 /// solution is not finite: never loops.
-fn lstsq(mut m: DMatrix<f64>, rhs: DVector<f64>) -> Option<DVector<f64>> {
+pub(super) fn lstsq(mut m: DMatrix<f64>, rhs: DVector<f64>) -> Option<DVector<f64>> {
     if m.iter().chain(rhs.iter()).any(|v| !v.is_finite()) {
         return None;
     }
@@ -489,7 +532,7 @@ fn nnls(m: &DMatrix<f64>, e: &DVector<f64>) -> Option<DVector<f64>> {
 /// reduction to a least-distance problem solved with [`nnls`] (Lawson & Hanson 1974, Ch. 23:
 /// E = U Σ Vᵀ, x = V Σ⁻¹ (z + Uᵀ f), min ‖z‖ s.t. G V Σ⁻¹ z ≥ h − G V Σ⁻¹ Uᵀ f). `None` when
 /// the constraints are infeasible or a factorisation fails.
-fn lsi(
+pub(super) fn lsi(
     e: &DMatrix<f64>,
     f: &DVector<f64>,
     g: &DMatrix<f64>,
@@ -580,14 +623,19 @@ fn sk_step(d: &Data, n: usize, a_inf: f64, q_init: &[f64], iters: usize) -> Opti
     Some(q)
 }
 
-/// Reflect unstable poles into the left half plane and clip slow ones (scaled units).
-fn stabilise(q: &[f64], min_decay_hat: f64, zeta_min: f64) -> Vec<Complex64> {
-    canonical(roots(q), min_decay_hat, zeta_min)
+/// Reflect unstable poles into the left half plane and clip slow ones (scaled units); `None`
+/// when the roots cannot be found.
+fn stabilise(q: &[f64], min_decay_hat: f64, zeta_min: f64) -> Option<Vec<Complex64>> {
+    Some(canonical(roots(q)?, min_decay_hat, zeta_min))
 }
 
 /// Poles reflected into the left half plane, slow ones clipped to −`min_decay_hat`, in the
 /// canonical order: pairs (Im > 0, conjugate) sorted by Im, then reals sorted.
-fn canonical(mut r: Vec<Complex64>, min_decay_hat: f64, zeta_min: f64) -> Vec<Complex64> {
+pub(super) fn canonical(
+    mut r: Vec<Complex64>,
+    min_decay_hat: f64,
+    zeta_min: f64,
+) -> Vec<Complex64> {
     // damping ratio ζ = −Re λ/|λ| ≥ zeta_min: |Re λ| ≥ ζ |Im λ| / √(1 − ζ²)
     let ratio = if zeta_min > 0.0 {
         zeta_min / (1.0 - zeta_min * zeta_min).sqrt()
@@ -627,7 +675,7 @@ fn canonical(mut r: Vec<Complex64>, min_decay_hat: f64, zeta_min: f64) -> Vec<Co
 /// Real partial-fraction basis on canonical poles at ŝ: a real pole λ gives 1/(ŝ − λ), a
 /// pair (λ, λ̄) gives 1/(ŝ − λ) + 1/(ŝ − λ̄) and j/(ŝ − λ) − j/(ŝ − λ̄), so that real
 /// coefficients (θ1, θ2) stand for the residues θ1 ± jθ2.
-fn pf_basis(poles: &[Complex64], s: Complex64) -> Vec<Complex64> {
+pub(super) fn pf_basis(poles: &[Complex64], s: Complex64) -> Vec<Complex64> {
     let mut out = Vec::with_capacity(poles.len());
     let j = Complex64::new(0.0, 1.0);
     let mut k = 0;
@@ -674,22 +722,7 @@ fn vf_poles_common(
     let d = ds.first()?;
     let m = d.omega.len();
     let (lo, hi) = (d.omega[0] / d.scale, d.omega[m - 1] / d.scale);
-    let npairs = n / 2;
-    let mut poles: Vec<Complex64> = Vec::with_capacity(n);
-    for k in 0..npairs {
-        let t = if npairs > 1 {
-            k as f64 / (npairs - 1) as f64
-        } else {
-            0.5
-        };
-        let beta = lo * (hi / lo).powf(t);
-        poles.push(Complex64::new(-0.01 * beta, beta));
-        poles.push(Complex64::new(-0.01 * beta, -beta));
-    }
-    if n % 2 == 1 {
-        poles.push(Complex64::new(-(lo * hi).sqrt(), 0.0));
-    }
-    let mut poles = canonical(poles, min_decay_hat, zeta_min);
+    let mut poles = canonical(vf_start_poles(lo, hi, n), min_decay_hat, zeta_min);
     let nr = ds.len();
     for _ in 0..iters {
         // columns: per response (c_1..c_n, d), then the shared c̃_1..c̃_n
@@ -718,37 +751,63 @@ fn vf_poles_common(
             }
         }
         let x = lstsq(mat, rhs)?;
-        // zeros of σ: eig(A − b c̃ᵀ) in the real block form of the basis
-        let mut a = DMatrix::<f64>::zeros(n, n);
-        let mut bv = DVector::<f64>::zeros(n);
-        let mut k = 0;
-        while k < n {
-            let l = poles[k];
-            if l.im > 0.0 && k + 1 < n {
-                a[(k, k)] = l.re;
-                a[(k, k + 1)] = l.im;
-                a[(k + 1, k)] = -l.im;
-                a[(k + 1, k + 1)] = l.re;
-                bv[k] = 2.0;
-                k += 2;
-            } else {
-                a[(k, k)] = l.re;
-                bv[k] = 1.0;
-                k += 1;
-            }
-        }
-        let ct = DVector::from_fn(n, |k, _| x[sig + k]);
-        let h = a - &bv * ct.transpose();
-        if h.iter().any(|v| !v.is_finite()) {
-            return None;
-        }
-        let z: Vec<Complex64> = h.complex_eigenvalues().iter().copied().collect();
-        if z.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
-            return None;
-        }
-        poles = canonical(z, min_decay_hat, zeta_min);
+        let ct: Vec<f64> = (0..n).map(|k| x[sig + k]).collect();
+        poles = canonical(sigma_zeros(&poles, &ct)?, min_decay_hat, zeta_min);
     }
     Some(poles)
+}
+
+/// Starting poles of vector fitting on the scaled band [lo, hi]: n/2 lightly damped pairs
+/// (ζ = 0.01) spread geometrically over the band, and a real pole at its geometric mean
+/// when n is odd (Gustavsen & Semlyen 1999).
+pub(super) fn vf_start_poles(lo: f64, hi: f64, n: usize) -> Vec<Complex64> {
+    let npairs = n / 2;
+    let mut poles: Vec<Complex64> = Vec::with_capacity(n);
+    for k in 0..npairs {
+        let t = if npairs > 1 {
+            k as f64 / (npairs - 1) as f64
+        } else {
+            0.5
+        };
+        let beta = lo * (hi / lo).powf(t);
+        poles.push(Complex64::new(-0.01 * beta, beta));
+        poles.push(Complex64::new(-0.01 * beta, -beta));
+    }
+    if n % 2 == 1 {
+        poles.push(Complex64::new(-(lo * hi).sqrt(), 0.0));
+    }
+    poles
+}
+
+/// Zeros of the vector-fitting weight σ(s) = 1 + Σ c̃_k φ_k(s) in the real basis of
+/// [`pf_basis`] on the canonical `poles`: the eigenvalues of A − b c̃ᵀ in the real block form
+/// (bounded iteration, [`eigenvalues_bounded`]); `None` when that fails.
+pub(super) fn sigma_zeros(poles: &[Complex64], ct: &[f64]) -> Option<Vec<Complex64>> {
+    let n = poles.len();
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let mut bv = DVector::<f64>::zeros(n);
+    let mut k = 0;
+    while k < n {
+        let l = poles[k];
+        if l.im > 0.0 && k + 1 < n {
+            a[(k, k)] = l.re;
+            a[(k, k + 1)] = l.im;
+            a[(k + 1, k)] = -l.im;
+            a[(k + 1, k + 1)] = l.re;
+            bv[k] = 2.0;
+            k += 2;
+        } else {
+            a[(k, k)] = l.re;
+            bv[k] = 1.0;
+            k += 1;
+        }
+    }
+    let ct = DVector::from_column_slice(ct);
+    let h = a - &bv * ct.transpose();
+    if h.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    eigenvalues_bounded(h)
 }
 
 /// With the canonical scaled poles fixed, the LS (optionally bounded on Re K̂) for a_∞ and
@@ -926,7 +985,7 @@ pub enum ReBounds {
 pub const DENSE_POINTS: usize = 4000;
 
 /// Rounds of the cutting-plane passivity enforcement before a fit is given up.
-const PASSIVITY_ROUNDS: usize = 40;
+pub(super) const PASSIVITY_ROUNDS: usize = 40;
 
 /// Constrained numerator step: with Q fixed, min of the same weighted LS as
 /// [`numerator_step`] subject to lo(ω) ≤ Re K̂(jω) ≤ hi(ω) on the dense grid (Re K̂ is linear in
@@ -1273,11 +1332,13 @@ fn fit_impl(
             let Some(qn) = sk_step(&d, n, a_inf, &q, opts.sk_iterations.max(1)) else {
                 break;
             };
-            let poles_hat = stabilise(
+            let Some(poles_hat) = stabilise(
                 &qn,
                 opts.min_pole_decay_rad_s / scale,
                 opts.min_pole_damping_ratio,
-            );
+            ) else {
+                break;
+            };
             q = poly_from_roots(&poles_hat);
             let Some((ai, p)) = numerator_step(&d, &q) else {
                 break;
@@ -1345,7 +1406,13 @@ fn fit_impl(
             return Ok(done);
         }
     }
-    let (bo, ba, bb, bm) = best.unwrap_or((0, f64::NAN, f64::NAN, f64::NAN));
+    let Some((bo, ba, bb, bm)) = best else {
+        return Err(FitError::NoModel {
+            kernel: name.into(),
+            min_order,
+            max_order: max_order.max(vf_upper),
+        });
+    };
     Err(FitError::NotAccurate {
         kernel: name.into(),
         min_order,
@@ -1359,7 +1426,7 @@ fn fit_impl(
 }
 
 /// Tail estimate of a_∞: least squares of a ≈ a_∞ − k/ω² on the points from `tail_from`.
-fn tail_a_inf(omega: &[f64], a: &[f64], tail_from: usize) -> f64 {
+pub(super) fn tail_a_inf(omega: &[f64], a: &[f64], tail_from: usize) -> f64 {
     let m = omega.len();
     let rows = (m - tail_from.min(m.saturating_sub(2))).max(2).min(m);
     let start = m - rows;
@@ -1552,7 +1619,13 @@ pub fn fit_matrix_common_poles(
             return Ok((kerns, [r0, r1, r2r]));
         }
     }
-    let (bo, r) = best.unwrap_or((0, [f64::NAN; 6]));
+    let Some((bo, r)) = best else {
+        return Err(FitError::NoModel {
+            kernel: format!("{} (common-pole matrix fit)", all[0].name),
+            min_order,
+            max_order,
+        });
+    };
     // report the kernel with the worst R²
     let q = (0..3)
         .min_by(|&x, &y| {
@@ -1649,7 +1722,7 @@ mod tests {
             Complex64::new(-0.5, 0.0),
         ];
         let q = poly_from_roots(&r);
-        let back = stabilise(&q, 1e-6, 0.0);
+        let back = stabilise(&q, 1e-6, 0.0).unwrap();
         let q2 = poly_from_roots(&back);
         for (x, y) in q.iter().zip(&q2) {
             assert!((x - y).abs() < 1e-12);

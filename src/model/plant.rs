@@ -369,17 +369,25 @@ impl Plant {
         self.c.nrows()
     }
 
-    /// Eigenvalues of A \[rad/s\].
-    pub fn poles(&self) -> Vec<Complex64> {
-        self.a.complex_eigenvalues().iter().copied().collect()
+    /// Eigenvalues of A \[rad/s\] by the bounded Schur iteration; `None` when it does not
+    /// converge within its cap (or A is not finite).
+    pub fn try_poles(&self) -> Option<Vec<Complex64>> {
+        super::fit::eigenvalues_bounded(self.a.clone())
     }
 
-    /// Largest real part of the eigenvalues of A \[rad/s\].
+    /// Eigenvalues of A \[rad/s\] ([`try_poles`](Self::try_poles); empty when the eigenvalue
+    /// iteration does not converge).
+    pub fn poles(&self) -> Vec<Complex64> {
+        self.try_poles().unwrap_or_default()
+    }
+
+    /// Largest real part of the eigenvalues of A \[rad/s\]; +∞ when they cannot be computed
+    /// (so that such a plant is never taken for stable).
     pub fn max_pole_real(&self) -> f64 {
-        self.poles()
-            .iter()
-            .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+        match self.try_poles() {
+            Some(p) => p.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max),
+            None => f64::INFINITY,
+        }
     }
 
     /// Index of a named output.

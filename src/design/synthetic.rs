@@ -178,6 +178,9 @@ pub fn model_wpc_database(froude: f64) -> HydroDatabase {
         f5: vec![],
         radiation: vec![],
         a_infinite: None,
+        radiation_at_speed: vec![],
+        a_infinite_at_speed: None,
+        b_infinite_at_speed: None,
         warnings: vec![
             "synthetic database: made-up sectional coefficients, not a strip-theory result".into(),
         ],
@@ -253,6 +256,9 @@ pub fn constant_coefficient_database(
         f5: vec![Complex64::new(0.0, 0.0); n],
         radiation: vec![],
         a_infinite: None,
+        radiation_at_speed: vec![],
+        a_infinite_at_speed: None,
+        b_infinite_at_speed: None,
         warnings: vec![],
     }
 }

@@ -493,6 +493,9 @@ pub fn build_database_at<S: SectionModel>(
         f5: Vec::with_capacity(nf),
         radiation,
         a_infinite: None,
+        radiation_at_speed: vec![],
+        a_infinite_at_speed: None,
+        b_infinite_at_speed: None,
         warnings,
     };
     let a_inf: Option<Vec<f64>> = stations

@@ -36,6 +36,67 @@ pub struct StripIntegrals {
     pub b_transom: f64,
 }
 
+/// Heave-pitch added mass and damping **at the run's speed** at one encounter frequency, for
+/// the whole vessel: the radiation data a speed-dependent provider (2.5-D high-speed theory,
+/// an imported 3-D code) writes instead of zero-speed strip integrals.
+///
+/// Same conventions as the per-frequency tables of [`HydroDatabase`] (pitch bow-down positive,
+/// `e^{+iω_e t}`, x from the origin at the LCG, radiation force `F = ω_e²A η − iω_e B η`), at
+/// `ω_e = |ω_e| > 0`. The time-domain fit ([`fluid_memory`](crate::model::fluid_memory) picks it
+/// when the database has these and no zero-speed `radiation`) separates the `ω_e⁻²` terms of A
+/// (the speed-dependent added restoring) and the constant high-frequency part of B
+/// analytically, so the values are given as the provider computes them, divergent terms
+/// included.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedRadiation {
+    /// Encounter frequency |ω_e| \[rad/s\] (> 0).
+    pub omega_e_rad_s: f64,
+    /// A33 \[kg\].
+    pub a33: f64,
+    /// A35 \[kg·m\].
+    pub a35: f64,
+    /// A53 \[kg·m\].
+    pub a53: f64,
+    /// A55 \[kg·m²\].
+    pub a55: f64,
+    /// B33 \[kg/s\].
+    pub b33: f64,
+    /// B35 \[kg·m/s\].
+    pub b35: f64,
+    /// B53 \[kg·m/s\].
+    pub b53: f64,
+    /// B55 \[kg·m²/s\].
+    pub b55: f64,
+}
+
+impl SpeedRadiation {
+    /// The coefficients at `omega_e_rad_s` (taken as |ω_e|) from STF-type coefficients.
+    pub fn new(omega_e_rad_s: f64, c: &crate::hydro::stf::Coefficients) -> Self {
+        Self {
+            omega_e_rad_s: omega_e_rad_s.abs(),
+            a33: c.a33,
+            a35: c.a35,
+            a53: c.a53,
+            a55: c.a55,
+            b33: c.b33,
+            b35: c.b35,
+            b53: c.b53,
+            b55: c.b55,
+        }
+    }
+
+    /// Added mass `[A33, A35, A53, A55]`.
+    pub fn a(&self) -> [f64; 4] {
+        [self.a33, self.a35, self.a53, self.a55]
+    }
+
+    /// Damping `[B33, B35, B53, B55]`.
+    pub fn b(&self) -> [f64; 4] {
+        [self.b33, self.b35, self.b53, self.b55]
+    }
+}
+
 /// Heave-pitch frequency-domain coefficients of one vessel at one speed and heading.
 ///
 /// Conventions (also written into `conventions` in every file): SI units; x forward, z up,
@@ -111,6 +172,31 @@ pub struct HydroDatabase {
     /// written before this field existed, or when the section solver has no such limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub a_infinite: Option<[f64; 3]>,
+    /// At-speed radiation coefficients on an increasing |ω_e| grid, written by providers whose
+    /// coefficients exist only at the run's speed (2.5-D high-speed theory); empty for strip
+    /// theory, which writes `radiation` instead. When `radiation` is empty and this is not,
+    /// the fluid-memory plant fits these encounter-frequency kernels directly (see
+    /// `model::fit_speed`). The grid should
+    /// - start well below the lowest encounter frequency, low enough that −ω_e²A(ω_e) has
+    ///   settled to its ω_e → 0 value (the speed-dependent added restoring, which sets the
+    ///   plant's static stiffness C − lim ω_e²A);
+    /// - end well above the highest one, where B(ω_e) has settled to its constant
+    ///   high-frequency value and A(ω_e) to A∞ + O(ω_e⁻²);
+    /// - include the encounter frequencies of the per-frequency tables (the fit is judged by
+    ///   the RAOs there). At least 8 frequencies.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub radiation_at_speed: Vec<SpeedRadiation>,
+    /// ω_e → ∞ limit of the at-speed added mass `[A33, A35, A53, A55]` at the run's speed (for
+    /// strip-type theories the rigid-free-surface sectional added mass: `[∫a∞, −∫x a∞, −∫x a∞,
+    /// ∫x² a∞]`, the U/ω² terms vanishing). Optional: identified jointly with the kernels when
+    /// absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_infinite_at_speed: Option<[f64; 4]>,
+    /// ω_e → ∞ limit of the at-speed damping `[B33, B35, B53, B55]` (non-zero at speed: for STF
+    /// `[U a_A∞, U A⁰∞ − U x_A a_A∞, −U A⁰∞ − U x_A a_A∞, U x_A² a_A∞]`, `a_A∞` the transom
+    /// section's). Optional: identified jointly with the kernels when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b_infinite_at_speed: Option<[f64; 4]>,
     /// Warnings from the solver (flagged frequencies, etc.); empty when all checks passed.
     pub warnings: Vec<String>,
 }
@@ -209,6 +295,108 @@ impl HydroDatabase {
         {
             return Err("an excitation value is not finite".into());
         }
+        for (i, r) in self.radiation_at_speed.iter().enumerate() {
+            if !(r.omega_e_rad_s.is_finite() && r.omega_e_rad_s > 0.0) {
+                return Err(format!(
+                    "`radiation_at_speed[{i}].omega_e_rad_s` = {}: expected a finite frequency > 0",
+                    r.omega_e_rad_s
+                ));
+            }
+            if r.a().iter().chain(r.b().iter()).any(|v| !v.is_finite()) {
+                return Err(format!(
+                    "`radiation_at_speed[{i}]` (omega_e {} rad/s) holds a coefficient that is not finite",
+                    r.omega_e_rad_s
+                ));
+            }
+        }
+        if let Some(i) = self
+            .radiation_at_speed
+            .windows(2)
+            .position(|w| w[1].omega_e_rad_s <= w[0].omega_e_rad_s)
+        {
+            return Err(format!(
+                "`radiation_at_speed` frequencies must increase: [{}] = {} rad/s is followed by {} rad/s",
+                i,
+                self.radiation_at_speed[i].omega_e_rad_s,
+                self.radiation_at_speed[i + 1].omega_e_rad_s
+            ));
+        }
+        for (name, v) in [
+            ("a_infinite_at_speed", &self.a_infinite_at_speed),
+            ("b_infinite_at_speed", &self.b_infinite_at_speed),
+        ] {
+            if v.is_some_and(|v| v.iter().any(|x| !x.is_finite())) {
+                return Err(format!("`{name}` holds a value that is not finite"));
+            }
+        }
         Ok(())
+    }
+
+    /// STF coefficients (Table 1 with the transom terms) at this database's speed on the
+    /// zero-speed radiation grid, as at-speed radiation data: what a speed-dependent provider
+    /// would write for the same hull. Used to test the at-speed fit against the strip data and
+    /// to compare it with the exact speed maps of the strip-theory plant.
+    pub fn stf_radiation_at_speed(&self) -> Vec<SpeedRadiation> {
+        self.radiation
+            .iter()
+            .map(|si| {
+                let c = crate::hydro::stf::stf_coefficients(si, self.speed_mps, self.x_transom_m);
+                SpeedRadiation::new(si.omega_rad_s, &c)
+            })
+            .collect()
+    }
+
+    /// This database in the form a speed-dependent provider writes: `radiation` and
+    /// `a_infinite` replaced by [`stf_radiation_at_speed`](Self::stf_radiation_at_speed) and,
+    /// when `a_infinite` is known, the STF limits (Table 1 as ω → ∞, b → 0, a → a∞)
+    /// `a_infinite_at_speed = [A⁰∞, −A¹∞, −A¹∞, A²∞]` and `b_infinite_at_speed = [U a_A∞,
+    /// U A⁰∞ − U x_A a_A∞, −U A⁰∞ − U x_A a_A∞, U x_A² a_A∞]`, with the transom section's a_A∞
+    /// (which the strip database does not keep) from the tail a_A(ω) ≈ a_A∞ − k/ω² on the upper
+    /// quarter of the radiation grid. Without `a_infinite` both limits are left absent (the fit
+    /// identifies them).
+    pub fn to_at_speed(&self) -> HydroDatabase {
+        let mut db = self.clone();
+        db.radiation_at_speed = self.stf_radiation_at_speed();
+        db.a_infinite_at_speed = self.a_infinite.map(|a| [a[0], -a[1], -a[1], a[2]]);
+        db.b_infinite_at_speed = self.a_infinite.map(|a| {
+            let (u, xa) = (self.speed_mps, self.x_transom_m);
+            let aa = self.transom_a_infinite_tail();
+            [
+                u * aa,
+                u * a[0] - u * xa * aa,
+                -u * a[0] - u * xa * aa,
+                u * xa * xa * aa,
+            ]
+        });
+        db.radiation.clear();
+        db.a_infinite = None;
+        db
+    }
+
+    /// Tail estimate of the transom section's infinite-frequency added mass: least squares of
+    /// a_A(ω) ≈ a_A∞ − k/ω² on the upper quarter (at least 2 points) of `radiation`; 0 without
+    /// radiation data.
+    pub fn transom_a_infinite_tail(&self) -> f64 {
+        let r = &self.radiation;
+        let m = r.len();
+        if m == 0 {
+            return 0.0;
+        }
+        let from = (3 * m / 4).min(m.saturating_sub(2));
+        // normal equations of [1, −1/ω²] · (a∞, k) = a
+        let (mut s11, mut s12, mut s22, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for si in &r[from..] {
+            let x = -1.0 / (si.omega_rad_s * si.omega_rad_s);
+            s11 += 1.0;
+            s12 += x;
+            s22 += x * x;
+            t1 += si.a_transom;
+            t2 += x * si.a_transom;
+        }
+        let det = s11 * s22 - s12 * s12;
+        if det.abs() <= 1e-300 || !det.is_finite() {
+            return r[m - 1].a_transom;
+        }
+        (s22 * t1 - s12 * t2) / det
     }
 }

@@ -254,6 +254,51 @@ impl SyntheticHull {
         (f3, f5)
     }
 
+    /// Infinite-frequency strip integrals `[∫a∞, ∫x a∞, ∫x² a∞]` and the transom section's a∞
+    /// (0 for a pointed stern) of the rational section model.
+    pub fn infinite_frequency_added_mass(&self) -> ([f64; 3], f64) {
+        let mut a = [0.0; 3];
+        for s in self.sections() {
+            a[0] += s.w * s.a_inf;
+            a[1] += s.w * s.x * s.a_inf;
+            a[2] += s.w * s.x * s.x * s.a_inf;
+        }
+        let transom = if self.transom_breadth_fraction > 0.0 && self.shape == HullShape::Transom {
+            self.section(self.x_transom_m, 0.0).a_inf
+        } else {
+            0.0
+        };
+        (a, transom)
+    }
+
+    /// [`database`](Self::database) in the form a speed-dependent provider writes
+    /// ([`HydroDatabase::to_at_speed`]): STF coefficients at `u_mps` on the
+    /// `radiation_omega_rad_s` grid as `radiation_at_speed`, no zero-speed `radiation`, and
+    /// the exact STF limits `a_infinite_at_speed = [A⁰∞, −A¹∞, −A¹∞, A²∞]` and
+    /// `b_infinite_at_speed = [U a_A∞, U A⁰∞ − U x_A a_A∞, −U A⁰∞ − U x_A a_A∞, U x_A² a_A∞]`
+    /// (STF Table 1 as ω → ∞, where b → 0 and a → a∞).
+    pub fn database_at_speed(
+        &self,
+        u_mps: f64,
+        heading_rad: f64,
+        omega_rad_s: &[f64],
+        radiation_omega_rad_s: &[f64],
+    ) -> HydroDatabase {
+        let mut db = self
+            .database(u_mps, heading_rad, omega_rad_s, radiation_omega_rad_s)
+            .to_at_speed();
+        let (a, aa) = self.infinite_frequency_added_mass();
+        let (u, xa) = (u_mps, self.x_transom_m);
+        db.a_infinite_at_speed = Some([a[0], -a[1], -a[1], a[2]]);
+        db.b_infinite_at_speed = Some([
+            u * aa,
+            u * a[0] - u * xa * aa,
+            -u * a[0] - u * xa * aa,
+            u * xa * xa * aa,
+        ]);
+        db
+    }
+
     /// The full database at speed `u_mps` and heading `heading_rad` on the wave grid
     /// `omega_rad_s`, with the radiation (fit) grid `radiation_omega_rad_s` (increasing).
     /// Panics never; coefficients are evaluated at |ω_e| (which must not be 0 on the grid).
@@ -299,6 +344,9 @@ impl SyntheticHull {
                 .map(|&w| self.strip_integrals(w))
                 .collect(),
             a_infinite: None,
+            radiation_at_speed: vec![],
+            a_infinite_at_speed: None,
+            b_infinite_at_speed: None,
             warnings: vec![],
         };
         for &w in omega_rad_s {

@@ -12,8 +12,8 @@ use num_complex::Complex64;
 use ridecontrol::hull::HullFile;
 use ridecontrol::hydro::{build_database, FrankSections, HydroDatabase};
 use ridecontrol::model::{
-    database_rao, diagnose_instability, fluid_memory, fluid_memory_targeted, FitOptions, FitReport,
-    ModelError, Plant, PLANT_R2_TARGET,
+    database_rao, diagnose_instability, fluid_memory, fluid_memory_targeted, plant_stability,
+    stable_speed_range, FitOptions, FitReport, ModelError, Plant, PlantKind, PLANT_R2_TARGET,
 };
 use ridecontrol::model::{OUT_HEAVE, OUT_PITCH};
 use ridecontrol::scenario::{Scenario, ScenarioFile};
@@ -461,4 +461,182 @@ fn wpc_demihull_plant_diverges_statically_above_about_4_5_m_s() {
             .all(|m| m.im_rad_s == 0.0 && m.cause.contains("static divergence")),
         "{modes:?}"
     );
+}
+
+/// The sea-state-5 database (3.7 m/s, head seas, `auto` sections) of `speed`.
+fn wpc_auto_database(speed_mps: f64) -> HydroDatabase {
+    let sc = wpc_scenario(
+        &format!(r#"{{"speed_mps":{speed_mps}}}"#),
+        180.0,
+        r#""auto""#,
+        r#","frequencies":48,"omega_max_rad_s":14.0"#,
+    );
+    build_database(&sc, &FrankSections::default()).unwrap()
+}
+
+fn print_at_speed(rep: &FitReport) {
+    print_report(rep);
+    let at = rep.at_speed.as_ref().expect("at-speed report");
+    println!(
+        "  order {}, G55 {:.1} (data at ω_min {:.1}), C + G {:?} (det {:.4e}), kernel \
+         passivity {:+.2e} (data {:+.2e}, whole data operator {:+.2e}), B∞ sym {:+.2e}, \
+         transfer error {:.2e} at {:.2} rad/s",
+        at.order,
+        at.added_restoring[1][1],
+        at.added_restoring_lowest_data[1][1],
+        at.static_stiffness,
+        at.static_stiffness_det,
+        at.kernel_passivity_min_eig,
+        at.data_kernel_passivity_min_eig,
+        at.data_radiation_passivity_min_eig,
+        at.b_infinite_symmetric_min_eig,
+        at.max_relative_transfer_error,
+        at.max_relative_transfer_error_at_rad_s
+    );
+}
+
+/// The WPC strip data at 3.7 m/s in the form a speed-dependent provider writes (STF Table 1 at
+/// speed on the zero-speed radiation grid, `HydroDatabase::to_at_speed`, with the exact STF
+/// limits A∞, B∞ from the section solver's rigid-free-surface added mass) fitted directly,
+/// without the speed maps: the plant is stable with a passive kernel, and item 4 holds against
+/// the strip RAOs for ω_e ≤ 30 rad/s, as for the strip-theory plant.
+///
+/// Findings (asserted): the data's own kernel with the exact B∞ is not passive (the transom
+/// term U(a_A(ω) − a_A∞) < 0 where the 2-D transom added mass dips below its
+/// infinite-frequency value), so the passive fit reaches the 0.99 floor, not the 0.999 target;
+/// the whole radiation operator of the data, ½(Y + Yᴴ), is indefinite at low frequency (the
+/// circulatory U² a_A/ω² of A35 only), which is why only the kernel is required to be passive.
+#[test]
+fn wpc_sea_state5_strip_data_fitted_directly_at_speed_match_the_strip_raos() {
+    let db = wpc_auto_database(3.7);
+    let at = db.to_at_speed();
+    assert!(at.radiation.is_empty() && at.radiation_at_speed.len() == db.radiation.len());
+    assert!(at.a_infinite_at_speed.is_some() && at.b_infinite_at_speed.is_some());
+    let (plant, rep) =
+        fluid_memory_targeted(&at, &FitOptions::default(), PLANT_R2_TARGET, &[]).unwrap();
+    print_at_speed(&rep);
+    assert_eq!(plant.kind, PlantKind::FluidMemoryAtSpeed);
+    assert_eq!(
+        rep.options.r2_min, 0.99,
+        "the 0.999 target is not reached (finding)"
+    );
+    let a = rep.at_speed.as_ref().unwrap();
+    assert!(rep.passive && a.kernel_passivity_min_eig >= -1e-6);
+    assert!(a.data_kernel_passivity_min_eig < 0.0 && a.data_radiation_passivity_min_eig < 0.0);
+    assert!(rep.max_pole_real_rad_s < 0.0);
+    assert!(a.static_stiffness_positive_definite && a.static_stiffness_det > 0.0);
+    let wn = pitch_resonance(&db);
+    assert!(assert_item4(&plant, &db, (0.0, 30.0), wn) >= 20);
+}
+
+/// Net static pitch stiffness k55 (H(0)⁻¹) of the strip-theory plant (exact speed maps) and of
+/// the direct at-speed fit of the same strip data, and their stability.
+fn both_plants(speed_mps: f64) -> ([f64; 2], [bool; 2], HydroDatabase, FitReport) {
+    let db = wpc_auto_database(speed_mps);
+    let at = db.to_at_speed();
+    let (p_map, _) =
+        fluid_memory_targeted(&db, &FitOptions::default(), PLANT_R2_TARGET, &[]).unwrap();
+    let (p_at, rep_at) =
+        fluid_memory_targeted(&at, &FitOptions::default(), PLANT_R2_TARGET, &[]).unwrap();
+    let (s_map, s_at) = (
+        plant_stability(speed_mps, &p_map),
+        plant_stability(speed_mps, &p_at),
+    );
+    for (name, s) in [("STF maps", &s_map), ("at speed", &s_at)] {
+        println!(
+            "U {speed_mps}: {name}: stable {:?}, max Re λ {:+.3e}, k55 {:.1}",
+            s.stable,
+            s.max_pole_real_rad_s,
+            s.static_stiffness.unwrap()[1][1]
+        );
+        for m in &s.unstable_modes {
+            assert!(
+                m.im_rad_s == 0.0 && m.cause.contains("static divergence"),
+                "{m:?}"
+            );
+        }
+    }
+    (
+        [
+            s_map.static_stiffness.unwrap()[1][1],
+            s_at.static_stiffness.unwrap()[1][1],
+        ],
+        [s_map.stable == Some(true), s_at.stable == Some(true)],
+        at,
+        rep_at,
+    )
+}
+
+/// The static divergence of the WPC plant above about 4.5 m/s (see
+/// `wpc_demihull_plant_diverges_statically_above_about_4_5_m_s`) is a property of the strip
+/// data, not of the speed maps: the direct at-speed fit of the same data, which has no map,
+/// is stable at 4.5 m/s and diverges statically at 5.0 m/s too, with the net static pitch
+/// stiffness within 5 % of C55 of the strip-theory plant's (4.5 m/s: 522 vs 372 N m/rad; 5.0
+/// m/s: −1653 vs −1771). What sets it is the low-frequency end of the data: there the 2-D
+/// added mass still grows like ln(1/ω), and any fit accurate near the lowest grid frequency
+/// extrapolates that growth below it (G55 ≈ 1.5 × the data's −ω_min²A55(ω_min)); with the
+/// data's own value at ω_min = 0.148 rad/s the pitch stiffness at 5.0 m/s would still be
+/// positive (C55 − ω_min²A55 = 2125 N m/rad).
+#[test]
+fn wpc_static_divergence_above_4_5_m_s_is_a_property_of_the_strip_data_not_of_the_maps() {
+    let c55 = wpc_auto_database(3.7).c55;
+    for (u, stable) in [(4.5, true), (5.0, false)] {
+        let (k55, st, at, rep) = both_plants(u);
+        print_at_speed(&rep);
+        assert_eq!(st, [stable, stable], "U = {u}: {k55:?}");
+        assert!((k55[0] - k55[1]).abs() <= 0.05 * c55, "U = {u}: {k55:?}");
+        let a = rep.at_speed.as_ref().unwrap();
+        let r0 = &at.radiation_at_speed[0];
+        let k_data = at.c55 - r0.omega_e_rad_s.powi(2) * r0.a55;
+        println!(
+            "  C55 − ω_min²A55(ω_min) = {k_data:.1} at ω_min {:.3}",
+            r0.omega_e_rad_s
+        );
+        assert!(k_data > 0.0);
+        assert!(a.added_restoring[1][1] < 1.3 * a.added_restoring_lowest_data[1][1]);
+    }
+}
+
+/// The stable speed range of the WPC plant (head seas, `auto` sections) for the strip-theory
+/// plant and for the direct at-speed fit of the same data, from 1 to 6.5 m/s with the
+/// boundaries bisected to 0.05 m/s (heavier: ignored by default; the figures are in the
+/// report of the branch that added the at-speed fit). Both are stable from 1 m/s up to a
+/// static divergence between 4.5 and 5.0 m/s.
+#[test]
+#[ignore]
+fn wpc_stable_speed_range_for_both_plants() {
+    let speeds: Vec<f64> = (2..=13).map(|i| 0.5 * i as f64).collect();
+    for direct in [false, true] {
+        let report = stable_speed_range(&speeds, 0.05, |u| {
+            let db = wpc_auto_database(u);
+            let db = if direct { db.to_at_speed() } else { db };
+            fluid_memory_targeted(&db, &FitOptions::default(), PLANT_R2_TARGET, &[]).map(|(p, _)| p)
+        });
+        println!("direct at-speed fit: {direct}");
+        for p in &report.points {
+            println!(
+                "  U {:6.3}: stable {:?}, max Re λ {:+.3e}, k55 {:>9.1}, states {}{}",
+                p.speed_mps,
+                p.stable,
+                p.max_pole_real_rad_s,
+                p.static_stiffness.map_or(f64::NAN, |k| k[1][1]),
+                p.n_states,
+                p.error
+                    .as_deref()
+                    .map(|e| format!(" error: {e}"))
+                    .unwrap_or_default()
+            );
+        }
+        println!(
+            "  stable ranges {:?}, boundaries {:?}",
+            report.stable_ranges_mps, report.boundaries
+        );
+        assert_eq!(report.stable_ranges_mps.len(), 1);
+        assert_eq!(report.stable_ranges_mps[0][0], 1.0);
+        let b = &report.boundaries[0];
+        assert!(
+            b.static_divergence && b.stable_mps >= 4.5 && b.unstable_mps <= 5.0,
+            "{b:?}"
+        );
+    }
 }

@@ -493,6 +493,7 @@ pub fn build_database_at<S: SectionModel>(
         f5: Vec::with_capacity(nf),
         radiation,
         a_infinite: None,
+        a_infinite_transom: None,
         radiation_at_speed: vec![],
         a_infinite_at_speed: None,
         b_infinite_at_speed: None,
@@ -508,6 +509,7 @@ pub fn build_database_at<S: SectionModel>(
     if let Some(a) = a_inf {
         let s = strip_integrals(f64::INFINITY, &x, &w, &a, &vec![0.0; ns]);
         db.a_infinite = Some([s.a0, s.a1, s.a2]);
+        db.a_infinite_transom = Some(s.a_transom);
     }
     // Restoring from the same stations and quadrature as the excitation, so that the
     // Froude-Krylov force tends to C·(1, −ik cos β) exactly as k → 0 (long-wave limit).

@@ -172,6 +172,12 @@ pub struct HydroDatabase {
     /// written before this field existed, or when the section solver has no such limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub a_infinite: Option<[f64; 3]>,
+    /// The transom section's infinite-frequency added mass a_A∞ [kg/m] (rigid free surface,
+    /// 0 for a pointed stern), which with `a_infinite` completes the STF high-frequency limits
+    /// at speed (B33 → U a_A∞, ...). Absent when the section solver has no such limit, and in
+    /// files written before this field existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_infinite_transom: Option<f64>,
     /// At-speed radiation coefficients on an increasing |ω_e| grid, written by providers whose
     /// coefficients exist only at the run's speed (2.5-D high-speed theory); empty for strip
     /// theory, which writes `radiation` instead. When `radiation` is empty and this is not,
@@ -347,56 +353,28 @@ impl HydroDatabase {
     }
 
     /// This database in the form a speed-dependent provider writes: `radiation` and
-    /// `a_infinite` replaced by [`stf_radiation_at_speed`](Self::stf_radiation_at_speed) and,
-    /// when `a_infinite` is known, the STF limits (Table 1 as ω → ∞, b → 0, a → a∞)
-    /// `a_infinite_at_speed = [A⁰∞, −A¹∞, −A¹∞, A²∞]` and `b_infinite_at_speed = [U a_A∞,
-    /// U A⁰∞ − U x_A a_A∞, −U A⁰∞ − U x_A a_A∞, U x_A² a_A∞]`, with the transom section's a_A∞
-    /// (which the strip database does not keep) from the tail a_A(ω) ≈ a_A∞ − k/ω² on the upper
-    /// quarter of the radiation grid. Without `a_infinite` both limits are left absent (the fit
-    /// identifies them).
+    /// `a_infinite` replaced by [`stf_radiation_at_speed`](Self::stf_radiation_at_speed) and
+    /// the STF limits (Table 1 as ω → ∞: b → 0, a → a∞, the U/ω² terms vanish)
+    /// `a_infinite_at_speed = [A⁰∞, −A¹∞, −A¹∞, A²∞]` (when `a_infinite` is known) and
+    /// `b_infinite_at_speed = [U a_A∞, U A⁰∞ − U x_A a_A∞, −U A⁰∞ − U x_A a_A∞, U x_A² a_A∞]`
+    /// (when `a_infinite_transom` is known too). A missing limit is identified by the fit.
     pub fn to_at_speed(&self) -> HydroDatabase {
         let mut db = self.clone();
+        let (u, xa) = (self.speed_mps, self.x_transom_m);
         db.radiation_at_speed = self.stf_radiation_at_speed();
         db.a_infinite_at_speed = self.a_infinite.map(|a| [a[0], -a[1], -a[1], a[2]]);
-        db.b_infinite_at_speed = self.a_infinite.map(|a| {
-            let (u, xa) = (self.speed_mps, self.x_transom_m);
-            let aa = self.transom_a_infinite_tail();
-            [
+        db.b_infinite_at_speed = match (self.a_infinite, self.a_infinite_transom) {
+            (Some(a), Some(aa)) => Some([
                 u * aa,
                 u * a[0] - u * xa * aa,
                 -u * a[0] - u * xa * aa,
                 u * xa * xa * aa,
-            ]
-        });
+            ]),
+            _ => None,
+        };
         db.radiation.clear();
         db.a_infinite = None;
+        db.a_infinite_transom = None;
         db
-    }
-
-    /// Tail estimate of the transom section's infinite-frequency added mass: least squares of
-    /// a_A(ω) ≈ a_A∞ − k/ω² on the upper quarter (at least 2 points) of `radiation`; 0 without
-    /// radiation data.
-    pub fn transom_a_infinite_tail(&self) -> f64 {
-        let r = &self.radiation;
-        let m = r.len();
-        if m == 0 {
-            return 0.0;
-        }
-        let from = (3 * m / 4).min(m.saturating_sub(2));
-        // normal equations of [1, −1/ω²] · (a∞, k) = a
-        let (mut s11, mut s12, mut s22, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for si in &r[from..] {
-            let x = -1.0 / (si.omega_rad_s * si.omega_rad_s);
-            s11 += 1.0;
-            s12 += x;
-            s22 += x * x;
-            t1 += si.a_transom;
-            t2 += x * si.a_transom;
-        }
-        let det = s11 * s22 - s12 * s12;
-        if det.abs() <= 1e-300 || !det.is_finite() {
-            return r[m - 1].a_transom;
-        }
-        (s22 * t1 - s12 * t2) / det
     }
 }

@@ -16,6 +16,12 @@
 //!   applied as exact algebraic maps derived from the relative-motion operator (see
 //!   [`fluid_memory`] for the derivation). Its [`FitReport`] is serialisable; a failing fit is
 //!   refused with a typed [`ModelError`].
+//!   A database that holds **at-speed** coefficients instead (`radiation_at_speed`, from a
+//!   provider whose A(ω_e), B(ω_e) exist only at the run's speed, such as 2.5-D theory) and no
+//!   zero-speed `radiation` goes to [`fluid_memory_at_speed`] (module [`fit_speed`]): the
+//!   decomposition Y(s) = s A∞ + B∞ + G/s + K(s) with the ω⁻² added-mass terms (an added
+//!   restoring G) and the constant high-frequency damping B∞ separated analytically and only
+//!   the passive, strictly proper memory kernel K fitted.
 //! - [`fluid_memory_targeted`]: the scenario plants' builder, which aims for R² ≥
 //!   [`PLANT_R2_TARGET`] (0.999) and falls back to the 0.99 floor when no fit reaches it;
 //!   [`diagnose_instability`]:
@@ -23,6 +29,8 @@
 //!   U²A⁰ terms, lightly damped radiation modes pushed over by the non-passive speed maps,
 //!   rigid-body modes), which the scenario pipeline reports as [`ModelError::Unstable`]
 //!   when it refuses an unstable fluid-memory plant.
+//! - [`stable_speed_range`] (module [`speed_range`]): the speeds at which a hull's plant is
+//!   stable, with the boundaries bisected and the causes of instability.
 //! - [`Plant::frequency_response`], [`Plant::wave_response`] (RAOs), [`database_rao`] (the
 //!   database's own 2×2 impedance), [`Plant::export`] (continuous and ZOH-discrete matrices for
 //!   python-control / MATLAB).
@@ -47,11 +55,14 @@
 
 pub mod expm;
 pub mod fit;
+pub mod fit_speed;
 mod plant;
+pub mod speed_range;
 pub mod stf;
 pub mod synthetic;
 
 pub use fit::{FitError, FitOptions, KernelFitReport, RadiationKernel};
+pub use fit_speed::{fit_at_speed, fluid_memory_at_speed, SpeedFitReport, SpeedKernels};
 pub use plant::{
     constant_coefficient, database_rao, diagnose_instability, fit_kernels, fluid_memory,
     fluid_memory_targeted, FitReport, FittedKernels, FrozenFrequency, MeasurePoint, ModelError,
@@ -59,4 +70,7 @@ pub use plant::{
     INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
     OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE, OUT_RAD_MOMENT, PLANT_R2_TARGET, STATE_HEAVE,
     STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
+};
+pub use speed_range::{
+    plant_stability, stable_speed_range, SpeedStability, SpeedStabilityReport, StabilityBoundary,
 };

@@ -76,6 +76,9 @@ pub enum PlantKind {
     },
     /// Cummins form with fitted zero-speed kernels and exact STF speed maps.
     FluidMemory,
+    /// Cummins form fitted directly to at-speed encounter-frequency coefficients
+    /// (`radiation_at_speed`): `(M + A∞) η̈ + B∞ η̇ + (C + G) η + ∫K η̇ = F`, see `model::fit_speed`.
+    FluidMemoryAtSpeed,
 }
 
 /// Which encounter frequency the constant-coefficient plant freezes.
@@ -214,6 +217,7 @@ pub fn diagnose_instability(plant: &Plant) -> Vec<UnstableMode> {
         .filter(|l| l.re >= 0.0 && l.im >= 0.0)
         .collect();
     poles.sort_by(|a, b| b.re.total_cmp(&a.re));
+    let at_speed = plant.kind == PlantKind::FluidMemoryAtSpeed;
     let static_det = plant.frequency_response(0.0).and_then(|h| {
         let g = Matrix2::new(
             h[(OUT_HEAVE, 0)].re,
@@ -238,6 +242,14 @@ pub fn diagnose_instability(plant: &Plant) -> Vec<UnstableMode> {
                 .unwrap_or_default();
             let real = l.im.abs() <= 1e-9 * (1.0 + l.re.abs());
             let cause = match static_det {
+                Some((det, k55)) if real && det < 0.0 && at_speed => format!(
+                    "static divergence: the effective static stiffness C + G = C − lim ω²A(ω_e) \
+                     has det {det:.3e} < 0 (pitch k55 = {k55:.4e} N m/rad against the \
+                     hydrostatic C55 = {:.4e}); the speed-dependent added restoring G of the \
+                     at-speed data (their ω_e⁻² added-mass terms, e.g. the Munk-type U²A term) \
+                     exceeds the restoring",
+                    plant.restoring[1][1]
+                ),
                 Some((det, k55)) if real && det < 0.0 => format!(
                     "static divergence: the net static stiffness has det {det:.3e} < 0 \
                      (pitch k55 = {k55:.4e} N m/rad against the hydrostatic C55 = {:.4e}); the \
@@ -285,6 +297,10 @@ pub struct FitReport {
     pub max_pole_real_rad_s: f64,
     /// Options used.
     pub options: FitOptions,
+    /// The decomposition, static stiffness and passivity figures of a plant fitted to
+    /// at-speed data ([`PlantKind::FluidMemoryAtSpeed`]); absent for the strip-theory plant.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_speed: Option<super::fit_speed::SpeedFitReport>,
 }
 
 /// Continuous-time LTI heave-pitch plant ẋ = A x + B u, y = C x + D u with named states,
@@ -471,7 +487,7 @@ pub fn database_rao(db: &HydroDatabase, i: usize) -> Option<[Complex64; 2]> {
     Some([(z55 * f3 - z35 * f5) / det, (z33 * f5 - z53 * f3) / det])
 }
 
-fn check_db(db: &HydroDatabase) -> Result<(), ModelError> {
+pub(super) fn check_db(db: &HydroDatabase) -> Result<(), ModelError> {
     if db.format_version != crate::hydro::DATABASE_FORMAT_VERSION {
         return Err(ModelError::Database(format!(
             "format_version {} (this build reads {})",
@@ -513,7 +529,7 @@ fn names(points: &[MeasurePoint]) -> Vec<String> {
 /// rows `r` (non-acceleration hydrodynamic force as a function of the state), and the
 /// radiation-state rows (`n − 4` rows of A for the extra states).
 #[allow(clippy::too_many_arguments)]
-fn assemble(
+pub(super) fn assemble(
     kind: PlantKind,
     mt: Matrix2<f64>,
     c: Matrix2<f64>,
@@ -587,7 +603,7 @@ fn assemble(
     })
 }
 
-fn rigid_names() -> Vec<String> {
+pub(super) fn rigid_names() -> Vec<String> {
     ["heave_m", "pitch_rad", "heave_vel_mps", "pitch_rate_rad_s"]
         .iter()
         .map(|s| s.to_string())
@@ -924,6 +940,9 @@ pub fn fluid_memory(
     opts: &FitOptions,
     points: &[MeasurePoint],
 ) -> Result<(Plant, FitReport), ModelError> {
+    if db.radiation.is_empty() && !db.radiation_at_speed.is_empty() {
+        return super::fit_speed::fluid_memory_at_speed(db, opts, points);
+    }
     check_db(db)?;
     let (kern, reports, min_eig) = fit_kernels(db, opts)?;
     let u = db.speed_mps;
@@ -1002,6 +1021,7 @@ pub fn fluid_memory(
         n_states: n,
         max_pole_real_rad_s: plant.max_pole_real(),
         options: opts.clone(),
+        at_speed: None,
     };
     Ok((plant, report))
 }

@@ -344,6 +344,7 @@ impl SyntheticHull {
                 .map(|&w| self.strip_integrals(w))
                 .collect(),
             a_infinite: None,
+            a_infinite_transom: None,
             radiation_at_speed: vec![],
             a_infinite_at_speed: None,
             b_infinite_at_speed: None,

@@ -6,7 +6,10 @@
 //! file. It also keeps the **zero-speed strip integrals** on a frequency grid, from which the
 //! Salvesen-Tuck-Faltinsen (STF) coefficients at any speed follow algebraically (STF 1970,
 //! Table 1); the time-domain plant fits only those zero-speed kernels and applies the speed
-//! terms as exact maps (see `model/`).
+//! terms as exact maps (see `model/`). A provider whose coefficients exist only at the run's
+//! speed (2.5-D high-speed theory) writes **at-speed** radiation data instead
+//! ([`SpeedRadiation`] in `radiation_at_speed`, with optional ω_e → ∞ limits), which the plant
+//! fits directly at that speed.
 //!
 //! - [`stf`]: STF coefficients (table and operator form) and excitation;
 //! - [`section`]: the section-solver interface and the Froude-Krylov section force;

@@ -53,6 +53,7 @@
 //! 4. Q. Zhu, Y. Ma, "A design of T-foil and trim tab for fast catamaran based on NSGA-II",
 //!    *J. Hydrodynamics* 32 (2020).
 
+mod diagnose;
 pub mod expm;
 pub mod fit;
 pub mod fit_speed;
@@ -61,15 +62,15 @@ pub mod speed_range;
 pub mod stf;
 pub mod synthetic;
 
+pub use diagnose::{diagnose_instability, UnstableMode};
 pub use fit::{FitError, FitOptions, KernelFitReport, RadiationKernel};
 pub use fit_speed::{fit_at_speed, fluid_memory_at_speed, SpeedFitReport, SpeedKernels};
 pub use plant::{
-    constant_coefficient, database_rao, diagnose_instability, fit_kernels, fluid_memory,
-    fluid_memory_targeted, FitReport, FittedKernels, FrozenFrequency, MeasurePoint, ModelError,
-    Plant, PlantExport, PlantKind, StateSpaceMatrices, UnstableMode, INPUT_HEAVE_FORCE,
-    INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
-    OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE, OUT_RAD_MOMENT, PLANT_R2_TARGET, STATE_HEAVE,
-    STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
+    constant_coefficient, database_rao, fit_kernels, fluid_memory, fluid_memory_targeted,
+    FitReport, FittedKernels, FrozenFrequency, MeasurePoint, ModelError, Plant, PlantExport,
+    PlantKind, StateSpaceMatrices, INPUT_HEAVE_FORCE, INPUT_PITCH_MOMENT, OUT_HEAVE, OUT_HEAVE_ACC,
+    OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC, OUT_PITCH_RATE, OUT_POINTS, OUT_RAD_FORCE,
+    OUT_RAD_MOMENT, PLANT_R2_TARGET, STATE_HEAVE, STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
 };
 pub use speed_range::{
     plant_stability, stable_speed_range, SpeedStability, SpeedStabilityReport, StabilityBoundary,

@@ -22,7 +22,8 @@
 //! }
 //! ```
 
-use super::plant::{diagnose_instability, Plant, UnstableMode, OUT_HEAVE, OUT_PITCH};
+use super::diagnose::{diagnose_instability, UnstableMode};
+use super::plant::{Plant, OUT_HEAVE, OUT_PITCH};
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 

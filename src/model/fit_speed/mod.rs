@@ -55,11 +55,14 @@
 //! 3. **Residues and G**: with the poles fixed, `Ŵ(s) = G + s Σ_l R_l/(s − λ_l)` (plus the free
 //!    A∞, B∞ columns) is linear: weighted least squares per entry.
 //! 4. **Passivity** of the 2×2 kernel is enforced, not only checked: on the dense grid
-//!    ω_min/10 … 10 ω_max the smallest eigenvalue of `D^{-1/2} ½(K̂ + K̂ᴴ) D^{-1/2}`
+//!    ω_min/10 … 10 ω_max the smallest eigenvalue λ(ω) of `D^{-1/2} ½(K̂ + K̂ᴴ) D^{-1/2}`
 //!    (D = diag of the largest |B33|, |B55|) must be ≥ −`passivity_tol`; where it is not, the
 //!    linear constraint `Re(vᴴ K̂(iω) v) ≥ 0` along its eigenvector v is added (cutting planes)
 //!    and all four entries' residues are re-solved jointly by least squares with linear
-//!    inequality constraints (Lawson & Hanson 1974).
+//!    inequality constraints (Lawson & Hanson 1974). Where the data's own kernel
+//!    K = (W − G)/(iω) is not passive (STF's transom terms make it so, see Limits), the bound is
+//!    the data's figure there instead of 0 (the fit is then no less passive than the data, and
+//!    strictly passive wherever they are); the report says which bound held.
 //! 5. **Order**: n = `min_order`, … , `vf_max_order` common poles; the first order whose four
 //!    entries reach a weighted R² ≥ `r2_min` for both Re W (the A part) and Im W (the B part),
 //!    whose first-order relative transfer error max |(H δZ H)_jm|/|H_jm| over the grid is at
@@ -83,10 +86,15 @@
 //!   the WPC at 3.7 m/s: −ω²A55 = −4000 N m/rad at 0.131 rad/s, G55 ≈ −6000 to −6400, as the
 //!   zero-speed fit of the strip-theory plant implies: −6048). 2.5-D data are expected to
 //!   settle.
-//! - With the exact STF limit B∞ the WPC strip data's own kernel is not passive (B33 − B33∞ =
-//!   B⁰ + U(a_A − a_A∞) < 0 where the transom section's added mass dips below its
-//!   infinite-frequency value): the passive fit then reaches the 0.99 floor, not the 0.999
-//!   target. The report states the data's figure (`data_kernel_passivity_min_eig`).
+//! - STF data with a transom have a kernel that is not passive at speed: the transom term
+//!   U² a_A(ω)/ω² sits in A35 only, so its frequency-dependent part (a_A(ω) − a_A(0)) lands in
+//!   the antisymmetric imaginary part of K, and B33 − B33∞ = B⁰ + U(a_A − a_A∞) is negative
+//!   where the transom section's added mass dips below its infinite-frequency value. A strictly
+//!   passive fit of the WPC strip data reached the 0.99 floor at some speeds and no fit at
+//!   others (3.0 and 6.0 m/s); held to the data's own bound instead, it follows them (see the
+//!   report's `data_kernel_passivity_min_eig`, `kernel_passivity_bound`). The plant's
+//!   stability is then, as for the strip-theory plant with its non-passive speed maps, decided
+//!   by its eigenvalues.
 //!
 //! ## References
 //!
@@ -114,8 +122,9 @@ use crate::hydro::HydroDatabase;
 use nalgebra::{DMatrix, Matrix2};
 use num_complex::Complex64;
 use numerics::{
-    enforce_passivity, entry_quality, herm_min, passivity_of, prepare, scan_passivity, solve_free,
-    transfer_error, vf_common, EntrySol, Layout, Prepared,
+    data_kernel_passivity, enforce_passivity, entry_quality, herm_min, passivity_floor,
+    passivity_of, prepare, scan_passivity, solve_free, transfer_error, vf_common, within_floor,
+    EntrySol, Layout, Prepared,
 };
 use serde::{Deserialize, Serialize};
 
@@ -197,8 +206,13 @@ pub struct SpeedFitReport {
     /// Where it occurs \[rad/s\].
     pub kernel_passivity_at_rad_s: f64,
     /// The same for the data's own kernel K = (W − G)/(iω) at the grid frequencies (with the
-    /// fit's A∞, B∞, G).
+    /// A∞, B∞, G of the unconstrained fit of the chosen order, from which the bound is made).
     pub data_kernel_passivity_min_eig: f64,
+    /// Where \[rad/s\].
+    pub data_kernel_passivity_at_rad_s: f64,
+    /// The bound the fit was held to: strict passivity, or, where the data's own kernel is not
+    /// passive, no less passive than the data (module docs).
+    pub kernel_passivity_bound: String,
     /// Smallest normalised eigenvalue of ½(Y + Yᴴ) of the data over the grid: the whole
     /// radiation operator at speed (not required to be ≥ 0; the analytically separated G/s
     /// carries the non-passive circulatory part).
@@ -230,6 +244,8 @@ struct Candidate {
     r2: [(f64, f64, f64); 4],
     passivity: (f64, f64),
     transfer: (f64, f64),
+    /// The data kernel's normalised passivity at the grid frequencies (the bound's source).
+    lam_data: Vec<f64>,
 }
 
 /// Largest first-order relative transfer error accepted with `r2_min`: 10 (1 − r2_min), 1 % at
@@ -289,9 +305,12 @@ pub fn fit_at_speed(
         let Some(sols) = solve_free(&p, &poles, lay, &a_fix, &b_fix) else {
             continue;
         };
-        let (mut worst, mut at, _) = scan_passivity(&p, &poles, &sols, &dense);
+        let lam_data = data_kernel_passivity(&p, &sols);
+        let floor = passivity_floor(&p, &lam_data, &dense);
+        let (mut worst, mut at, vals) = scan_passivity(&p, &poles, &sols, &dense);
         let mut enforced = false;
-        let sols = if worst >= -opts.passivity_tol {
+        let mut passive = within_floor(&vals, &floor, opts.passivity_tol);
+        let sols = if passive {
             sols
         } else {
             match enforce_passivity(
@@ -302,17 +321,18 @@ pub fn fit_at_speed(
                 &b_fix,
                 sols.clone(),
                 &dense,
+                &floor,
                 opts.passivity_tol,
             ) {
                 Some(s) => {
                     enforced = true;
+                    passive = true;
                     (worst, at, _) = scan_passivity(&p, &poles, &s, &dense);
                     s
                 }
                 None => sols,
             }
         };
-        let passive = worst >= -opts.passivity_tol;
         let r2: [(f64, f64, f64); 4] = std::array::from_fn(|q| {
             let wd = p.w_data(q, sols[q].a_inf, sols[q].b_inf);
             entry_quality(&p, q, &poles, &sols[q], &wd)
@@ -337,6 +357,7 @@ pub fn fit_at_speed(
             r2,
             passivity: (worst, at),
             transfer,
+            lam_data,
         };
         if finite && passive && accurate {
             chosen = Some(cand);
@@ -388,7 +409,15 @@ pub fn fit_at_speed(
             }
         });
     };
-    Ok(finish(db, &p, c, lay0, &tails_a, &dense))
+    Ok(finish(
+        db,
+        &p,
+        c,
+        lay0,
+        &tails_a,
+        &dense,
+        opts.passivity_tol,
+    ))
 }
 
 /// Kernels and reports of the chosen candidate.
@@ -399,6 +428,7 @@ fn finish(
     lay0: Layout,
     tails_a: &[f64; 4],
     dense: &[f64],
+    tol: f64,
 ) -> (SpeedKernels, Vec<KernelFitReport>, SpeedFitReport) {
     let m = p.omega.len();
     let om = p.scale;
@@ -463,19 +493,23 @@ fn finish(
         })
         .collect();
     // the data's own passivity: ½(Y + Yᴴ) and of K = (W − G)/(iω)
-    let mut data_k = f64::INFINITY;
     let mut data_y = f64::INFINITY;
     for i in 0..m {
         let w = p.omega[i];
         let y: [Complex64; 4] = std::array::from_fn(|q| Complex64::new(p.b[q][i], w * p.a[q][i]));
         data_y = data_y.min(passivity_of(&y, p.d).0);
-        let k: [Complex64; 4] = std::array::from_fn(|q| {
-            let s = &c.sols[q];
-            let wq = p.z(q, i) + Complex64::new(w * w * s.a_inf, -w * s.b_inf);
-            (wq - s.g) / Complex64::new(0.0, w)
-        });
-        data_k = data_k.min(passivity_of(&k, p.d).0);
     }
+    let (data_k, data_k_at) =
+        c.lam_data
+            .iter()
+            .zip(&p.omega)
+            .fold((f64::INFINITY, p.omega[0]), |acc, (&l, &w)| {
+                if l < acc.0 {
+                    (l, w)
+                } else {
+                    acc
+                }
+            });
     let bsym = Matrix2::new(
         sk.b_inf[0][0] / p.d[0],
         0.5 * (sk.b_inf[0][1] + sk.b_inf[1][0]) / (p.d[0] * p.d[1]).sqrt(),
@@ -518,6 +552,14 @@ fn finish(
         kernel_passivity_min_eig: c.passivity.0,
         kernel_passivity_at_rad_s: c.passivity.1,
         data_kernel_passivity_min_eig: data_k,
+        data_kernel_passivity_at_rad_s: data_k_at,
+        kernel_passivity_bound: if data_k >= -tol {
+            "strict: K + K^H >= 0".into()
+        } else {
+            "the data's kernel is not passive: K + K^H no less positive than the data's, \
+             strict where the data's is"
+                .into()
+        },
         data_radiation_passivity_min_eig: data_y,
         passivity_enforced: c.enforced,
         max_weighted_impedance_error: std::array::from_fn(|q| c.r2[q].2),

@@ -2,9 +2,7 @@
 //! their transfer-sensitivity weights, common-pole vector fitting of the memory impedance, the
 //! residue least squares, the passivity scan and its enforcement by cutting planes.
 
-use super::super::fit::{
-    canonical, lsi, lstsq, pf_basis, sigma_zeros, vf_start_poles, PASSIVITY_ROUNDS,
-};
+use super::super::fit::{canonical, lsi, lstsq, pf_basis, sigma_zeros, vf_start_poles};
 use super::super::plant::ModelError;
 use super::ENTRIES;
 use crate::hydro::HydroDatabase;
@@ -442,9 +440,12 @@ pub(super) fn solve_free(
     out.try_into().ok()
 }
 
-/// Residues of all four entries re-solved jointly under Re(vᴴ K̂(iω) v) ≥ 0 at the cutting
-/// planes (ω, v) added where the kernel's smallest normalised eigenvalue is below
-/// −`tol`/2, until none is left or [`PASSIVITY_ROUNDS`] pass (then `None`).
+/// Residues of all four entries re-solved jointly under `Re(vᴴ K̂(iω) v) ≥ floor(ω) + tol` at
+/// the cutting planes (ω, v) added where the kernel's smallest normalised eigenvalue falls
+/// below its bound `floor` ([`passivity_floor`]) by more than `tol`/2 (v its eigenvector;
+/// a frequency may get several cuts as the eigenvector turns), until none is left or
+/// [`ENFORCE_ROUNDS`] pass (then `None`).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn enforce_passivity(
     p: &Prepared,
     poles: &[Complex64],
@@ -453,6 +454,7 @@ pub(super) fn enforce_passivity(
     b_fix: &[f64; 4],
     start: [EntrySol; 4],
     dense: &[f64],
+    floor: &[f64],
     tol: f64,
 ) -> Option<[EntrySol; 4]> {
     let nc = lay.cols();
@@ -464,29 +466,43 @@ pub(super) fn enforce_passivity(
         e.view_mut((2 * m * q, nc * q), (2 * m, nc)).copy_from(&eq);
         f.rows_mut(2 * m * q, 2 * m).copy_from(&fq);
     }
-    let mut cuts: Vec<(f64, [Complex64; 2])> = Vec::new();
+    let mut cuts: Vec<(usize, [Complex64; 2])> = Vec::new();
     let mut sols = start;
     let slack = 0.5 * tol;
-    for _ in 0..PASSIVITY_ROUNDS {
+    for _ in 0..ENFORCE_ROUNDS {
         let (_, _, vals) = scan_passivity(p, poles, &sols, dense);
+        // excess over the bound; cuts at its local minima below −slack and, so that a broad
+        // violation is not chased one point per round, at every CUT_STRIDE-th violating point
+        let excess: Vec<f64> = vals.iter().zip(floor).map(|(v, f)| v.0 - f).collect();
         let mut added = false;
-        for i in 0..vals.len() {
-            let v = vals[i].0;
-            let left = i == 0 || vals[i - 1].0 >= v;
-            let right = i + 1 == vals.len() || vals[i + 1].0 > v;
-            if v < -slack && left && right && !cuts.iter().any(|c| c.0 == dense[i]) {
-                cuts.push((dense[i], vals[i].1));
+        for i in 0..excess.len() {
+            let e = excess[i];
+            if !(e < -slack) {
+                continue;
+            }
+            let left = i == 0 || excess[i - 1] >= e;
+            let right = i + 1 == excess.len() || excess[i + 1] > e;
+            if !((left && right) || i % CUT_STRIDE == 0) {
+                continue;
+            }
+            // a new cut unless one at this frequency already points the same way
+            let v = vals[i].1;
+            let known = cuts
+                .iter()
+                .any(|c| c.0 == i && (c.1[0].conj() * v[0] + c.1[1].conj() * v[1]).norm() > 0.999);
+            if !known {
+                cuts.push((i, v));
                 added = true;
             }
         }
         if !added {
-            return vals.iter().all(|v| v.0 >= -tol).then_some(sols);
+            return within_floor(&vals, floor, tol).then_some(sols);
         }
         // Re(vᴴ K v) = Σ_jk Re(conj(v_j) v_k K_jk), v = D^{-1/2} ṽ, K_jk = (1/Ω) Σ θ ψ.
         let mut g = DMatrix::<f64>::zeros(cuts.len(), 4 * nc);
-        for (r, (w, vt)) in cuts.iter().enumerate() {
+        for (r, &(i, vt)) in cuts.iter().enumerate() {
             let v = [vt[0] / p.d[0].sqrt(), vt[1] / p.d[1].sqrt()];
-            let psi = pf_basis(poles, Complex64::new(0.0, w / p.scale));
+            let psi = pf_basis(poles, Complex64::new(0.0, dense[i] / p.scale));
             for (q, &(j, k, _)) in ENTRIES.iter().enumerate() {
                 let c = v[j].conj() * v[k] / p.scale;
                 for (l, ps) in psi.iter().enumerate() {
@@ -494,7 +510,8 @@ pub(super) fn enforce_passivity(
                 }
             }
         }
-        let h = DVector::<f64>::zeros(cuts.len());
+        // a margin of tol above the bound, so that the neighbours of a cut hold too
+        let h = DVector::from_iterator(cuts.len(), cuts.iter().map(|c| floor[c.0] + tol));
         let x = lsi(&e, &f, &g, &h)?;
         let next: Vec<EntrySol> = (0..4)
             .map(|q| unpack(&x.as_slice()[nc * q..nc * (q + 1)], lay, a_fix[q], b_fix[q]))
@@ -502,6 +519,59 @@ pub(super) fn enforce_passivity(
         sols = next.try_into().ok()?;
     }
     None
+}
+
+/// Rounds of the cutting-plane passivity enforcement of the at-speed kernel.
+const ENFORCE_ROUNDS: usize = 60;
+
+/// Besides the local minima of the violation, every this-many-th violating point of the dense
+/// grid gets a cut.
+const CUT_STRIDE: usize = 25;
+
+/// True when every normalised eigenvalue of the scan is at least its floor less `tol`.
+pub(super) fn within_floor(vals: &[(f64, [Complex64; 2])], floor: &[f64], tol: f64) -> bool {
+    vals.iter().zip(floor).all(|(v, f)| v.0 >= f - tol)
+}
+
+/// The data's own kernel K = (W − G)/(iω) with the limits and G of `sols`, as the normalised
+/// smallest eigenvalue of ½(K + Kᴴ) at each grid frequency.
+pub(super) fn data_kernel_passivity(p: &Prepared, sols: &[EntrySol; 4]) -> Vec<f64> {
+    (0..p.omega.len())
+        .map(|i| {
+            let w = p.omega[i];
+            let k: [Complex64; 4] = std::array::from_fn(|q| {
+                let s = &sols[q];
+                let wq = p.z(q, i) + Complex64::new(w * w * s.a_inf, -w * s.b_inf);
+                (wq - s.g) / Complex64::new(0.0, w)
+            });
+            passivity_of(&k, p.d).0
+        })
+        .collect()
+}
+
+/// The passivity bound of the fit on the dense grid: 0 (strict, K̂ + K̂ᴴ ⪰ 0) where the data's
+/// kernel is passive, the data's own (negative) figure where it is not, linear in ln ω between
+/// the grid frequencies, held below the grid and decaying like ω⁻² above it (K → 0 there).
+/// So a fit of passive data is passive, and a fit of data that are not is no less passive
+/// than they are.
+pub(super) fn passivity_floor(p: &Prepared, lam_data: &[f64], dense: &[f64]) -> Vec<f64> {
+    let m = p.omega.len();
+    let low = |v: f64| v.min(0.0);
+    dense
+        .iter()
+        .map(|&w| {
+            if w <= p.omega[0] {
+                return low(lam_data[0]);
+            }
+            if w >= p.omega[m - 1] {
+                return low(lam_data[m - 1]) * (p.omega[m - 1] / w).powi(2);
+            }
+            let i = p.omega.partition_point(|&x| x <= w).clamp(1, m - 1);
+            let (w0, w1) = (p.omega[i - 1], p.omega[i]);
+            let t = (w / w0).ln() / (w1 / w0).ln();
+            low(lam_data[i - 1] + t * (lam_data[i] - lam_data[i - 1]))
+        })
+        .collect()
 }
 
 /// Weighted R² of Re Ẑ and Im Ẑ of entry q (the A and B parts of the memory impedance; the

@@ -601,17 +601,20 @@ fn wpc_static_divergence_above_4_5_m_s_is_a_property_of_the_strip_data_not_of_th
 
 /// The stable speed range of the WPC plant (head seas, `auto` sections) for the strip-theory
 /// plant and for the direct at-speed fit of the same data, from 1.5 to 6.5 m/s with the
-/// boundaries bisected to 0.05 m/s (heavier, about 3 minutes: ignored by default). Both are
-/// stable from 1.5 m/s up to a static divergence between 4.5 and 5.0 m/s. Below 1.4 m/s
-/// `auto` keeps the coupled 2-D twin sections (≥ 2 gap round trips within L/U), whose
-/// near-trapped-wave resonances make the strip-theory plant unstable at 1.0 m/s (Re λ =
-/// +2.4e-3 1/s, 85 states) and leave no fit at 1.25 m/s: that is the twin-hull problem of
+/// boundaries bisected to 0.05 m/s (heavier, about 3 minutes: ignored by default). Measured:
+/// both stable from 1.5 m/s to a static divergence, the strip-theory plant between 4.5625 and
+/// 4.594 m/s, the direct fit between 4.469 and 4.5 m/s (its net static pitch stiffness at 4.0
+/// m/s 2054 against 2161 N m/rad). Below 1.4 m/s `auto` keeps the coupled 2-D twin sections
+/// (≥ 2 gap round trips within L/U), whose near-trapped-wave resonances make the
+/// strip-theory plant unstable at 1.0 m/s (Re λ = +2.4e-3 1/s, 85 states) and leave no fit at
+/// 1.25 m/s: that is the twin-hull problem of
 /// `wpc_coupled_sections_at_speed_give_an_unstable_plant_that_is_refused_with_its_causes`,
 /// not a speed limit, so the sweep starts above it.
 #[test]
 #[ignore]
 fn wpc_stable_speed_range_for_both_plants() {
     let speeds: Vec<f64> = (3..=13).map(|i| 0.5 * i as f64).collect();
+    let mut edges = Vec::new();
     for direct in [false, true] {
         let report = stable_speed_range(&speeds, 0.05, |u| {
             let db = wpc_auto_database(u);
@@ -637,12 +640,16 @@ fn wpc_stable_speed_range_for_both_plants() {
             "  stable ranges {:?}, boundaries {:?}",
             report.stable_ranges_mps, report.boundaries
         );
+        assert!(report.points.iter().all(|p| p.error.is_none()));
         assert_eq!(report.stable_ranges_mps.len(), 1);
         assert_eq!(report.stable_ranges_mps[0][0], 1.5);
+        assert_eq!(report.boundaries.len(), 1);
         let b = &report.boundaries[0];
         assert!(
-            b.static_divergence && b.stable_mps >= 4.5 && b.unstable_mps <= 5.0,
+            b.static_divergence && b.stable_mps >= 4.4 && b.unstable_mps <= 4.65,
             "{b:?}"
         );
+        edges.push(0.5 * (b.stable_mps + b.unstable_mps));
     }
+    assert!((edges[0] - edges[1]).abs() <= 0.15, "{edges:?}");
 }

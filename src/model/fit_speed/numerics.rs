@@ -222,11 +222,11 @@ pub(super) fn vf_common(
     for _ in 0..iters {
         let mut mat = DMatrix::<f64>::zeros(8 * m, sig + n);
         let mut rhs = DVector::<f64>::zeros(8 * m);
-        for q in 0..4 {
-            for i in 0..m {
+        for (q, fq) in f.iter().enumerate() {
+            for (i, &fv) in fq.iter().enumerate() {
                 let row = 2 * (q * m + i);
                 let phi = pf_basis(&poles, p.s_hat(i));
-                let (wt, fv) = (p.w[q][i], f[q][i]);
+                let wt = p.w[q][i];
                 let c0 = q * per;
                 for k in 0..n {
                     mat[(row, c0 + k)] = wt * phi[k].re;
@@ -477,7 +477,7 @@ pub(super) fn enforce_passivity(
         let mut added = false;
         for i in 0..excess.len() {
             let e = excess[i];
-            if !(e < -slack) {
+            if e.is_nan() || e >= -slack {
                 continue;
             }
             let left = i == 0 || excess[i - 1] >= e;
@@ -595,14 +595,14 @@ pub(super) fn entry_quality(
         / wsum;
     let (mut sse_re, mut sse_im, mut sst_re, mut sst_im, mut worst) = (0.0, 0.0, 0.0, 0.0, 0.0f64);
     let mut scale = 0.0f64;
-    for i in 0..m {
+    for (i, wd) in w_data.iter().enumerate() {
         let w = p.omega[i];
         let wt = p.w[q][i];
         let d = z_fit(p, poles, sol, w) - p.z(q, i);
         sse_re += (wt * d.re).powi(2);
         sse_im += (wt * d.im).powi(2);
-        sst_re += (wt * (w_data[i].re - mean_re)).powi(2);
-        sst_im += (wt * (w_data[i].im - mean_im)).powi(2);
+        sst_re += (wt * (wd.re - mean_re)).powi(2);
+        sst_im += (wt * (wd.im - mean_im)).powi(2);
         worst = worst.max(wt * d.norm());
         scale = scale.max(wt * p.z(q, i).norm());
     }

@@ -1,5 +1,6 @@
 //! The continuous-time LTI plant, its two constructors, frequency response and export.
 
+use super::diagnose::{describe_modes, UnstableMode};
 use super::expm::{zoh, ExpmError};
 use super::fit::{
     dense_grid, fit_kernel_bounded, fit_matrix_common_poles, FitError, FitOptions, KernelData,
@@ -76,6 +77,9 @@ pub enum PlantKind {
     },
     /// Cummins form with fitted zero-speed kernels and exact STF speed maps.
     FluidMemory,
+    /// Cummins form fitted directly to at-speed encounter-frequency coefficients
+    /// (`radiation_at_speed`): `(M + A∞) η̈ + B∞ η̇ + (C + G) η + ∫K η̇ = F`, see `model::fit_speed`.
+    FluidMemoryAtSpeed,
 }
 
 /// Which encounter frequency the constant-coefficient plant freezes.
@@ -141,129 +145,6 @@ pub enum ModelError {
     },
 }
 
-/// One unstable eigenvalue of a plant and its likely cause (see [`diagnose_instability`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct UnstableMode {
-    /// Re λ \[1/s\] (≥ 0).
-    pub re_rad_s: f64,
-    /// Im λ \[rad/s\] (≥ 0; the conjugate is implied).
-    pub im_rad_s: f64,
-    /// Share of the eigenvector's squared norm on the radiation (kernel) states, in the
-    /// plant's own state units.
-    pub radiation_share: f64,
-    /// The state with the largest eigenvector entry.
-    pub dominant_state: String,
-    /// The likely cause, in words.
-    pub cause: String,
-}
-
-fn describe_modes(modes: &[UnstableMode]) -> String {
-    modes
-        .iter()
-        .map(|m| {
-            format!(
-                "λ = {:+.4e} {:+.4}i 1/s (dominant state {}, {:.0} % on radiation states): {}",
-                m.re_rad_s,
-                m.im_rad_s,
-                m.dominant_state,
-                100.0 * m.radiation_share,
-                m.cause
-            )
-        })
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-/// Eigenvector of `a` for the eigenvalue `lambda` by inverse iteration (a slightly shifted
-/// LU, four sweeps), normalised.
-fn eigenvector(a: &DMatrix<f64>, lambda: Complex64) -> Option<Vec<Complex64>> {
-    let n = a.nrows();
-    let shift = lambda + Complex64::new(1e-9, 1e-9) * (1.0 + lambda.norm());
-    let mut m = a.map(|v| Complex64::new(v, 0.0));
-    for i in 0..n {
-        m[(i, i)] -= shift;
-    }
-    let lu = m.lu();
-    let mut x = nalgebra::DVector::from_fn(n, |i, _| Complex64::new(1.0, 0.1 * i as f64));
-    for _ in 0..4 {
-        x = lu.solve(&x)?;
-        let nrm = x.norm();
-        if !(nrm.is_finite() && nrm > 0.0) {
-            return None;
-        }
-        x /= Complex64::new(nrm, 0.0);
-    }
-    Some(x.iter().copied().collect())
-}
-
-/// The eigenvalues of `plant` with Re λ ≥ 0 (one per conjugate pair), each with a likely
-/// cause:
-/// - a real eigenvalue while the net static stiffness K_s = H(0)⁻¹ (heave and pitch
-///   response to a steady force and moment) has det K_s < 0: a **static divergence**, the
-///   forward-speed restoring terms (the Munk-type U²·c(0) of STF's (U²/ω²)A⁰ in A55, with the
-///   fitted zero-frequency added mass; 2-D strip values grow without bound as ω → 0, where
-///   strip theory is not valid) exceed the hydrostatic restoring;
-/// - an eigenvector mostly on radiation states: a **lightly damped radiation mode** of the
-///   fitted kernels, destabilised by the non-passive forward-speed maps (sharp resonances in
-///   the strip data, such as the 2-D twin-hull gap resonances, give such poles);
-/// - otherwise a rigid-body heave/pitch mode destabilised by the speed terms.
-pub fn diagnose_instability(plant: &Plant) -> Vec<UnstableMode> {
-    let mut poles: Vec<Complex64> = plant
-        .poles()
-        .into_iter()
-        .filter(|l| l.re >= 0.0 && l.im >= 0.0)
-        .collect();
-    poles.sort_by(|a, b| b.re.total_cmp(&a.re));
-    let static_det = plant.frequency_response(0.0).and_then(|h| {
-        let g = Matrix2::new(
-            h[(OUT_HEAVE, 0)].re,
-            h[(OUT_HEAVE, 1)].re,
-            h[(OUT_PITCH, 0)].re,
-            h[(OUT_PITCH, 1)].re,
-        );
-        g.try_inverse().map(|k| (k.determinant(), k[(1, 1)]))
-    });
-    poles
-        .iter()
-        .map(|&l| {
-            let v = eigenvector(&plant.a, l).unwrap_or_default();
-            let total: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-            let rad: f64 = v.iter().skip(4).map(|x| x.norm_sqr()).sum();
-            let share = if total > 0.0 { rad / total } else { 0.0 };
-            let dominant = v
-                .iter()
-                .enumerate()
-                .max_by(|x, y| x.1.norm().total_cmp(&y.1.norm()))
-                .and_then(|(i, _)| plant.state_names.get(i).cloned())
-                .unwrap_or_default();
-            let real = l.im.abs() <= 1e-9 * (1.0 + l.re.abs());
-            let cause = match static_det {
-                Some((det, k55)) if real && det < 0.0 => format!(
-                    "static divergence: the net static stiffness has det {det:.3e} < 0 \
-                     (pitch k55 = {k55:.4e} N m/rad against the hydrostatic C55 = {:.4e}); the \
-                     forward-speed U²·A⁰(ω → 0) terms exceed the restoring",
-                    plant.restoring[1][1]
-                ),
-                _ if share > 0.5 => format!(
-                    "lightly damped radiation mode near {:.3} rad/s (kernel state {dominant}) \
-                     destabilised by the non-passive forward-speed maps; sharp resonances of the \
-                     strip data give such poles (2-D twin-hull gap resonances: see the scenario's \
-                     hydro.interaction, \"auto\" or false)",
-                    l.im
-                ),
-                _ => "rigid-body heave/pitch mode destabilised by the forward-speed terms".into(),
-            };
-            UnstableMode {
-                re_rad_s: l.re,
-                im_rad_s: l.im,
-                radiation_share: share,
-                dominant_state: dominant,
-                cause,
-            }
-        })
-        .collect()
-}
-
 /// Fit report of the fluid-memory plant (serde, for files and logs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitReport {
@@ -285,6 +166,10 @@ pub struct FitReport {
     pub max_pole_real_rad_s: f64,
     /// Options used.
     pub options: FitOptions,
+    /// The decomposition, static stiffness and passivity figures of a plant fitted to
+    /// at-speed data ([`PlantKind::FluidMemoryAtSpeed`]); absent for the strip-theory plant.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_speed: Option<super::fit_speed::SpeedFitReport>,
 }
 
 /// Continuous-time LTI heave-pitch plant ẋ = A x + B u, y = C x + D u with named states,
@@ -369,17 +254,25 @@ impl Plant {
         self.c.nrows()
     }
 
-    /// Eigenvalues of A \[rad/s\].
-    pub fn poles(&self) -> Vec<Complex64> {
-        self.a.complex_eigenvalues().iter().copied().collect()
+    /// Eigenvalues of A \[rad/s\] by the bounded Schur iteration; `None` when it does not
+    /// converge within its cap (or A is not finite).
+    pub fn try_poles(&self) -> Option<Vec<Complex64>> {
+        super::fit::eigenvalues_bounded(self.a.clone())
     }
 
-    /// Largest real part of the eigenvalues of A \[rad/s\].
+    /// Eigenvalues of A \[rad/s\] ([`try_poles`](Self::try_poles); empty when the eigenvalue
+    /// iteration does not converge).
+    pub fn poles(&self) -> Vec<Complex64> {
+        self.try_poles().unwrap_or_default()
+    }
+
+    /// Largest real part of the eigenvalues of A \[rad/s\]; +∞ when they cannot be computed
+    /// (so that such a plant is never taken for stable).
     pub fn max_pole_real(&self) -> f64 {
-        self.poles()
-            .iter()
-            .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+        match self.try_poles() {
+            Some(p) => p.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max),
+            None => f64::INFINITY,
+        }
     }
 
     /// Index of a named output.
@@ -463,7 +356,7 @@ pub fn database_rao(db: &HydroDatabase, i: usize) -> Option<[Complex64; 2]> {
     Some([(z55 * f3 - z35 * f5) / det, (z33 * f5 - z53 * f3) / det])
 }
 
-fn check_db(db: &HydroDatabase) -> Result<(), ModelError> {
+pub(super) fn check_db(db: &HydroDatabase) -> Result<(), ModelError> {
     if db.format_version != crate::hydro::DATABASE_FORMAT_VERSION {
         return Err(ModelError::Database(format!(
             "format_version {} (this build reads {})",
@@ -505,7 +398,7 @@ fn names(points: &[MeasurePoint]) -> Vec<String> {
 /// rows `r` (non-acceleration hydrodynamic force as a function of the state), and the
 /// radiation-state rows (`n − 4` rows of A for the extra states).
 #[allow(clippy::too_many_arguments)]
-fn assemble(
+pub(super) fn assemble(
     kind: PlantKind,
     mt: Matrix2<f64>,
     c: Matrix2<f64>,
@@ -579,7 +472,7 @@ fn assemble(
     })
 }
 
-fn rigid_names() -> Vec<String> {
+pub(super) fn rigid_names() -> Vec<String> {
     ["heave_m", "pitch_rad", "heave_vel_mps", "pitch_rate_rad_s"]
         .iter()
         .map(|s| s.to_string())
@@ -866,13 +759,15 @@ pub const PLANT_R2_TARGET: f64 = 0.999;
 /// `opts.r2_min`); only when no fit reaches the target (sharp 2-D resonances of coupled
 /// twin-hull sections, for example) is the plant of `opts` itself, the acceptance floor,
 /// returned. The report's `options.r2_min` says which was used. The plant may be unstable
-/// (check [`FitReport::max_pole_real_rad_s`], or [`diagnose_instability`]): an unstable
+/// (check [`FitReport::max_pole_real_rad_s`], or [`diagnose_instability`](super::diagnose_instability)): an unstable
 /// target fit is returned as it is, not replaced by a floor fit that happens to be stable.
 /// Why: above about 4.5 m/s on the WPC (Fn 0.73, 2 × demihull sections) the target fit
 /// diverges statically, the Munk-type U²·A⁰(ω → 0) of the 2-D strip added mass (which grows
 /// without bound as ω → 0, where strip theory is not valid) exceeding C55, while the floor
 /// fit, extrapolating a smaller zero-frequency added mass, stays stable up to 5.5 m/s: its
-/// stability there is an artefact of the fit, not a property of the strip model.
+/// stability there is an artefact of the fit, not a property of the strip model. (The same
+/// strip data fitted directly at speed, without the maps, diverge between 4.5 and 5.0 m/s
+/// too: tests/model_fit_wpc.rs.)
 pub fn fluid_memory_targeted(
     db: &HydroDatabase,
     opts: &FitOptions,
@@ -893,6 +788,11 @@ pub fn fluid_memory_targeted(
 }
 
 /// Fluid-memory (Cummins) plant with exact forward-speed maps.
+///
+/// A database with at-speed coefficients (`radiation_at_speed`) and no zero-speed
+/// `radiation` is fitted directly at its speed instead:
+/// [`fluid_memory_at_speed`](super::fluid_memory_at_speed) (module
+/// [`fit_speed`](super::fit_speed)); everything below is the strip-theory path.
 ///
 /// Fits the zero-speed kernels (see [`fit_kernels`]) and applies the STF speed dependence
 /// exactly, from the operator form (hydro.md §1.2, §1.5) with s = η3 − xη5:
@@ -916,6 +816,9 @@ pub fn fluid_memory(
     opts: &FitOptions,
     points: &[MeasurePoint],
 ) -> Result<(Plant, FitReport), ModelError> {
+    if db.radiation.is_empty() && !db.radiation_at_speed.is_empty() {
+        return super::fit_speed::fluid_memory_at_speed(db, opts, points);
+    }
     check_db(db)?;
     let (kern, reports, min_eig) = fit_kernels(db, opts)?;
     let u = db.speed_mps;
@@ -994,6 +897,7 @@ pub fn fluid_memory(
         n_states: n,
         max_pole_real_rad_s: plant.max_pole_real(),
         options: opts.clone(),
+        at_speed: None,
     };
     Ok((plant, report))
 }

@@ -72,6 +72,9 @@ pub enum HydroError {
     /// Bad frequency list.
     #[error("wave frequencies must be finite and > 0; got {0}")]
     BadFrequency(f64),
+    /// The 2.5-D (high-speed) provider refused the input or failed.
+    #[error(transparent)]
+    HighSpeed(#[from] super::highspeed::HighSpeedError),
 }
 
 /// One station prepared for the solver.

@@ -13,7 +13,10 @@
 //! - [`database`] (Frank sections) / [`build_database`] (any [`SectionModel`]): scenario →
 //!   database; [`raos`]: database → heave/pitch RAOs;
 //! - [`interaction`]: whether the 2-D twin-hull interaction is realised at forward speed
-//!   (the scenario's `"interaction": "auto"`).
+//!   (the scenario's `"interaction": "auto"`);
+//! - [`highspeed`]: the second provider, 2.5-D (high-speed strip) theory: cross-plane
+//!   free-surface problems marched from bow to stern, both demihulls in one problem; the same
+//!   [`HydroDatabase`] at one speed, head seas.
 //!
 //! $$ \sum_k \left[-\omega_e^2 (M_{jk} + A_{jk}) + i\omega_e B_{jk} + C_{jk}\right]\eta_k = F_j $$
 //!
@@ -25,6 +28,7 @@
 mod build;
 mod database;
 mod frank;
+pub mod highspeed;
 pub mod interaction;
 pub mod rao;
 pub mod section;

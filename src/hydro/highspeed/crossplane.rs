@@ -425,6 +425,24 @@ fn matmul_generic(a: &[f64], b: &[f64], n: usize, k: usize, m: usize) -> Vec<f64
     c
 }
 
+/// Dot product with four interleaved partial sums (vectorisable; a fixed order, so the same
+/// bits everywhere).
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
 /// Largest eigenvalue of the row-major n × n Dirichlet-to-Neumann matrix `m` by power
 /// iteration from a checkerboard start (the shortest free-surface mode), estimated by the
 /// Rayleigh quotient in the panel-length inner product `w` (in which the continuous map is
@@ -446,12 +464,8 @@ pub(crate) fn power_iteration(m: &[f64], w: &[f64], n: usize) -> f64 {
         for v in x.iter_mut() {
             *v /= xn;
         }
-        for i in 0..n {
-            y[i] = m[i * n..(i + 1) * n]
-                .iter()
-                .zip(&x)
-                .map(|(a, b)| a * b)
-                .sum();
+        for (yi, row) in y.iter_mut().zip(m.chunks_exact(n)) {
+            *yi = dot4(row, &x);
         }
         let rq: f64 = x.iter().zip(&y).zip(w).map(|((a, b), w)| w * a * b).sum();
         let nr = y.iter().zip(w).map(|(v, w)| w * v * v).sum::<f64>().sqrt();
@@ -553,16 +567,23 @@ impl StationSystem {
             *x += q;
         }
         let w: Vec<f64> = body.iter().map(|p| mult * p.n[1] * p.len).collect();
-        let r_psi: Vec<f64> = (0..nf)
-            .map(|kk| (0..nb).map(|i| w[i] * p_psi[i * nf + kk]).sum())
-            .collect();
-        let r_v: Vec<f64> = (0..nb)
-            .map(|j| (0..nb).map(|i| w[i] * p_v[i * nb + j]).sum())
-            .collect();
+        // w^T P (row combinations, contiguous)
+        let mut r_psi = vec![0.0; nf];
+        let mut r_v = vec![0.0; nb];
+        for i in 0..nb {
+            for (r, p) in r_psi.iter_mut().zip(&p_psi[i * nf..(i + 1) * nf]) {
+                *r += w[i] * p;
+            }
+            for (r, p) in r_v.iter_mut().zip(&p_v[i * nb..(i + 1) * nb]) {
+                *r += w[i] * p;
+            }
+        }
         let nz: Vec<f64> = body.iter().map(|p| p.n[1]).collect();
-        let m_a: Vec<f64> = (0..nf)
-            .map(|i| (0..nb).map(|j| m_v[i * nb + j] * nz[j]).sum())
-            .collect();
+        let m_a: Vec<f64> = if nb > 0 {
+            m_v.chunks_exact(nb).map(|row| dot4(row, &nz)).collect()
+        } else {
+            vec![0.0; nf]
+        };
         let f_a = (0..nb).map(|j| r_v[j] * nz[j]).sum();
         let mut anchor_of = vec![usize::MAX; nb];
         let mut anchors = Vec::new();
@@ -606,7 +627,8 @@ mod tests {
 
     /// A closed circle in unbounded fluid (no images, no free surface): the heave potential
     /// of `(πI − D) φ = −S V`, `V = N_z`, gives the added mass `ρ∮φ N_z dl = +ρπr²` (the
-    /// normal and sign conventions of the body equation), at second order in the panels.
+    /// normal and sign conventions of the body equation), converging at (better than) second
+    /// order in the panels.
     #[test]
     fn closed_circle_added_mass_is_rho_pi_r_squared() {
         use super::super::panels::chain_integrals;
@@ -644,7 +666,7 @@ mod tests {
             let am: f64 = body.iter().zip(&rhs).map(|(p, f)| f * p.n[1] * p.len).sum();
             errs.push((am - PI * r * r) / (PI * r * r));
         }
-        println!("closed circle, 32/64/128 panels: relative errors {errs:.2e?}");
+        println!("closed circle, 32/64/128 panels: relative errors {errs:?}");
         assert!(errs[2].abs() < 1e-3, "{errs:?}");
         assert!(errs[0].abs() / errs[1].abs() > 3.5, "{errs:?}");
     }

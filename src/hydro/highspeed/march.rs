@@ -173,6 +173,37 @@ impl Remap {
             };
         }
         let oc = old.centres();
+        // support points per old group: y, ψ sources, ζ sources. At a waterline ψ is the
+        // body potential of the anchor panel and ζ the value of the nearest midpoint
+        // (constant extrapolation: a linear one amplifies grid-scale noise where the
+        // waterline moves every step, and did not converge with the panels).
+        type Support = (f64, Vec<(Src, f64)>, Vec<(Src, f64)>);
+        let supports: Vec<Vec<Support>> = old
+            .groups
+            .iter()
+            .map(|g| {
+                let mut pts: Vec<Support> = Vec::with_capacity(g.end - g.start + 2);
+                if let End::Waterline { y, anchor } = g.lo {
+                    pts.push((
+                        y,
+                        vec![(Src::Anchor(old_anchor_of[anchor]), 1.0)],
+                        vec![(Src::Old(g.start), 1.0)],
+                    ));
+                }
+                for j in g.start..g.end {
+                    pts.push((oc[j], vec![(Src::Old(j), 1.0)], vec![(Src::Old(j), 1.0)]));
+                }
+                if let End::Waterline { y, anchor } = g.hi {
+                    pts.push((
+                        y,
+                        vec![(Src::Anchor(old_anchor_of[anchor]), 1.0)],
+                        vec![(Src::Old(g.end - 1), 1.0)],
+                    ));
+                }
+                pts
+            })
+            .collect();
+        let spans: Vec<(f64, f64)> = old.groups.iter().map(|g| group_span(g, old)).collect();
         let mut psi = Vec::with_capacity(new.panels.len());
         let mut zeta = Vec::with_capacity(new.panels.len());
         for c in new.centres() {
@@ -183,8 +214,7 @@ impl Remap {
             }
             // the old group nearest to c
             let mut best = (f64::INFINITY, 0usize);
-            for (gi, g) in old.groups.iter().enumerate() {
-                let (lo, hi) = group_span(g, old);
+            for (gi, &(lo, hi)) in spans.iter().enumerate() {
                 let d = if c < lo {
                     lo - c
                 } else if c > hi {
@@ -196,37 +226,15 @@ impl Remap {
                     best = (d, gi);
                 }
             }
-            let g = &old.groups[best.1];
-            // support points: y, ψ sources, ζ sources. At a waterline ψ is the body
-            // potential of the anchor panel and ζ the value of the nearest midpoint
-            // (constant extrapolation: a linear one amplifies grid-scale noise where the
-            // waterline moves every step, and did not converge with the panels).
-            type Support = (f64, Vec<(Src, f64)>, Vec<(Src, f64)>);
-            let mut pts: Vec<Support> = Vec::new();
-            if let End::Waterline { y, anchor } = g.lo {
-                pts.push((
-                    y,
-                    vec![(Src::Anchor(old_anchor_of[anchor]), 1.0)],
-                    vec![(Src::Old(g.start), 1.0)],
-                ));
-            }
-            for j in g.start..g.end {
-                pts.push((oc[j], vec![(Src::Old(j), 1.0)], vec![(Src::Old(j), 1.0)]));
-            }
-            if let End::Waterline { y, anchor } = g.hi {
-                pts.push((
-                    y,
-                    vec![(Src::Anchor(old_anchor_of[anchor]), 1.0)],
-                    vec![(Src::Old(g.end - 1), 1.0)],
-                ));
-            }
+            let pts = &supports[best.1];
             let n = pts.len();
             let (p, z) = if c <= pts[0].0 {
                 (pts[0].1.clone(), pts[0].2.clone())
             } else if c >= pts[n - 1].0 {
                 (pts[n - 1].1.clone(), pts[n - 1].2.clone())
             } else {
-                let j = pts.iter().position(|q| q.0 > c).unwrap_or(n - 1) - 1;
+                // first support point beyond c (the points are increasing in y)
+                let j = pts.partition_point(|q| q.0 <= c) - 1;
                 let t = (c - pts[j].0) / (pts[j + 1].0 - pts[j].0);
                 (
                     blend(&pts[j].1, &pts[j + 1].1, t),

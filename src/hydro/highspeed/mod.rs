@@ -73,7 +73,7 @@
 //! | check | result |
 //! |---|---|
 //! | manufactured harmonic potential, cross-plane (unit test) | body integral 2nd order, waterline potential 3rd, free-surface velocity 1st (constant panels, 90° corner) |
-//! | closed circle, unbounded fluid (unit test) | `+ρπr²` (0.03 % at 128 panels, 2nd order) |
+//! | closed circle, unbounded fluid (unit test) | `+ρπr²` (relative error 3.6e-5 / 5.0e-6 / 6.5e-7 at 32 / 64 / 128 panels) |
 //! | prismatic semicircle after 14 periods vs Frank (128 panels) | a′ −0.8 %, b′ −0.5 % (ω²R/g = 0.5); −1.0 %, −0.9 % (1.0) |
 //! | assembly with Frank strip potentials vs `stf_table`, U = 0 and Fn 0.6 | round-off (1e-10) |
 //! | high ω√(L/g): 2.5-D − STF (2 × demihull) | A33 → strip (DELFT 372 demihull +14.9 % at 4, +0.5 % at 12, −0.3 % at 16; Wigley III −0.2 % at 12); B33, B55 do not converge to strip in this range (+16 %, +28 % at 12 on DELFT 372): the 2.5-D sectional damping oscillates about the 2-D value and exceeds it on the fast-changing bow sections |

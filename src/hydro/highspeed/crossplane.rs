@@ -356,10 +356,10 @@ fn lu_solve(mut a: Vec<f64>, n: usize, b: &mut [f64], m: usize) -> Option<()> {
             }
         }
     }
-    for k in 0..n {
-        if piv[k] != k {
+    for (k, &pk) in piv.iter().enumerate() {
+        if pk != k {
             for j in 0..m {
-                b.swap(k * m + j, piv[k] * m + j);
+                b.swap(k * m + j, pk * m + j);
             }
         }
     }
@@ -674,7 +674,7 @@ mod tests {
     #[test]
     fn grid_is_uniform_over_the_band_and_graded_outside() {
         let g = FsGrid::new(0.35, 0.12, 0.01, 1.1, 0.0, 20.0, false);
-        assert_eq!(g.nodes[0], 0.0);
+        assert!(g.nodes[0].abs() < 1e-15);
         assert!((g.nodes.last().unwrap() - 20.0).abs() < 1e-12);
         let i = g
             .nodes
@@ -855,7 +855,12 @@ mod tests {
             })
             .collect();
         let grid = FsGrid::new(yc, r, r / n as f64, 1.05, 0.0, 3.0, false);
-        let sys = StationSystem::new(&[pts.clone()], &grid, Symmetry::CentreplaneImage).unwrap();
+        let sys = StationSystem::new(
+            std::slice::from_ref(&pts),
+            &grid,
+            Symmetry::CentreplaneImage,
+        )
+        .unwrap();
         let mf = Manufactured {
             q0: [yc + 0.02, -0.04],
             m: 0.7,
@@ -900,8 +905,7 @@ mod tests {
             })
             .sum();
         let mut err_dz = 0.0_f64;
-        for i in 0..nf {
-            let y = centres[i];
+        for (i, &y) in centres.iter().enumerate() {
             let first = sys.layout.groups.iter().any(|g| {
                 (g.start..g.end).contains(&i)
                     && ((matches!(g.lo, End::Waterline { .. }) && i < g.start + 2)

@@ -190,8 +190,8 @@ impl Remap {
                         vec![(Src::Old(g.start), 1.0)],
                     ));
                 }
-                for j in g.start..g.end {
-                    pts.push((oc[j], vec![(Src::Old(j), 1.0)], vec![(Src::Old(j), 1.0)]));
+                for (j, &y) in oc.iter().enumerate().take(g.end).skip(g.start) {
+                    pts.push((y, vec![(Src::Old(j), 1.0)], vec![(Src::Old(j), 1.0)]));
                 }
                 if let End::Waterline { y, anchor } = g.hi {
                     pts.push((
@@ -443,8 +443,8 @@ pub(crate) fn march(
         }
         // body integral ∮ψ N_z dl (r_ψ·ψ + s f) and anchor potentials
         let mut acc: Lane = [0.0; LANES];
-        for j in 0..nf {
-            axpy(&mut acc, st.r_psi[j], &psi[j]);
+        for (r, p) in st.r_psi.iter().zip(&psi) {
+            axpy(&mut acc, *r, p);
         }
         for q in 0..nq {
             let v = Complex64::new(acc[2 * q], acc[2 * q + 1]) + s_q[q] * f_q[q];
@@ -454,8 +454,8 @@ pub(crate) fn march(
         let prev_anchor = std::mem::take(&mut anchor_vals);
         for row in &st.anchors {
             let mut a: Lane = [0.0; LANES];
-            for j in 0..nf {
-                axpy(&mut a, row.p_psi[j], &psi[j]);
+            for (r, p) in row.p_psi.iter().zip(&psi) {
+                axpy(&mut a, *r, p);
             }
             let pv_heave: f64 = row.p_v.iter().zip(&st.body_nz).map(|(p, n)| p * n).sum();
             for q in 0..nq {
@@ -493,8 +493,8 @@ pub(crate) fn march(
         let step_z = if k == 0 { 0.5 * dt } else { dt };
         for (i, p) in st.layout.panels.iter().enumerate() {
             let y = 0.5 * (p[0] + p[1]);
-            for q in 0..nq {
-                let nu = geom.damping.nu(y, zones[q]);
+            for (q, &zone) in zones.iter().enumerate() {
+                let nu = geom.damping.nu(y, zone);
                 let (az, bz) = (0.5 * nu * step_z, 0.5 * nu * dt);
                 for c in [2 * q, 2 * q + 1] {
                     let z = ((1.0 - az) * zeta[i][c] + step_z * psi_z[i][c]) / (1.0 + az);

@@ -243,7 +243,13 @@ pub(crate) fn chain_integrals(
                 continue;
             }
             let na = match last {
-                Some(n) if n.at == q.a => n,
+                // the same point copied from the previous panel's end (exact identity)
+                Some(n)
+                    if n.at[0].to_bits() == q.a[0].to_bits()
+                        && n.at[1].to_bits() == q.a[1].to_bits() =>
+                {
+                    n
+                }
                 _ => {
                     if only_d {
                         Node {

@@ -211,9 +211,9 @@ pub struct WaveExcitation {
 pub struct SectionalRadiation {
     /// Station, hull frame \[m\].
     pub x_m: f64,
-    /// `∮ a N_z dl` \[m²/(m/s)·m\ per unit velocity\].
+    /// `∮ a N_z dl`, a per unit normal velocity \[m²\].
     pub i_a: Complex64,
-    /// `∮ b N_z dl`.
+    /// `∮ b N_z dl`, b per unit normal velocity and unit x \[m²\].
     pub i_b: Complex64,
     /// 2.5-D sectional heave added mass ρ Re i_a \[kg/m\].
     pub a33: f64,

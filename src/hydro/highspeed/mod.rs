@@ -107,8 +107,8 @@
 //! cross terms do not: they converge at first order in the body panels and close to first
 //! order in Δτ (the waterline corner of constant panels, and the treatment of the free
 //! surface uncovered where the hull narrows aft), so the 1 % would cost about four times
-//! the panels and steps. The RAO peaks change by less than 0.1 % (heave) and 1.1 % (pitch
-//! value) under "all three". Defaults ([`HighSpeedSettings::default`]): Δτ = 0.014√(L/g)
+//! the panels and steps. Under any of these refinements the RAO peak values change by at most
+//! 0.7 % (heave) and 1.5 % (pitch), their λ/L by at most 1 % (one step of the 0.01 grid). Defaults ([`HighSpeedSettings::default`]): Δτ = 0.014√(L/g)
 //! (159 steps at Fn 0.45, 119 at 0.60 on L = 3 m), 24 body panels per side, free-surface
 //! panels B/30 over the band the waterline occupies, growing by at most 1.08 per panel and
 //! resolving with 8 panels the longest waves that can reach each distance during the
@@ -126,7 +126,7 @@
 //! forced-oscillation coefficients miss the 20 % band at most frequencies: the 2.5-D B33
 //! falls with frequency (650 → 280 kg/s at Fn 0.45) where the measured one rises
 //! (218 → 600 kg/s), A55 is 20-50 % low, B55 up to three times the measured. Not the reasons:
-//! convergence (RAO peaks change < 0.2 % under refinement), the implementation (Ma 2005
+//! convergence (RAO peaks change by at most 1.5 % under refinement), the implementation (Ma 2005
 //! within 4 %, the checks above). Evidence that the linear, even-keel model itself is the
 //! limit: (1) the measured coefficients and the measured RAOs are not consistent with each
 //! other in linear theory: with the measured A, B and the computed excitation the heave RAO

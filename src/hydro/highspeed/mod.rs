@@ -103,17 +103,20 @@
 //! | damping width × 2, strength / 2 | 0.3/0.1 | 0.2/0.1 | 0.4/0.2 | 0.4/0.3 | 0.9/0.3 | 0.4/0.2 | 0.8/0.2 | 0.6/0.5 | 0.0/0.0 | 0.1/0.0 |
 //! | τ_min / 2 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 |
 //!
-//! (per cent). The excitation, A33, B33 and the far-field parameters meet 1 %; B55 and the
-//! cross terms do not: they converge at first order in the body panels and close to first
-//! order in Δτ (the waterline corner of constant panels, and the treatment of the free
-//! surface uncovered where the hull narrows aft), so the 1 % would cost about four times
-//! the panels and steps. Under any of these refinements the RAO peak values change by at most
-//! 0.7 % (heave) and 1.5 % (pitch), their λ/L by at most 1 % (one step of the 0.01 grid). Defaults ([`HighSpeedSettings::default`]): Δτ = 0.014√(L/g)
-//! (159 steps at Fn 0.45, 119 at 0.60 on L = 3 m), 24 body panels per side, free-surface
-//! panels B/30 over the band the waterline occupies, growing by at most 1.08 per panel and
-//! resolving with 8 panels the longest waves that can reach each distance during the
-//! passage, damping zone one wavelength wide with ν₀ = ω beyond `2B + c_g L/U`, extent down
-//! to τ = 0.25.
+//! (per cent). The excitation and the far-field parameters (growth, panels per wavelength,
+//! extent, damping zone, τ_min) meet 1 % everywhere; A33, B33 and A55 are within 1.4 %;
+//! B55 (3.3 %) and the cross terms (up to 5.3 %, B53) do not meet it: they converge at first
+//! order in the body panels and close to first order in Δτ (the waterline corner of
+//! constant panels, and the free surface uncovered where the hull narrows aft), so the 1 %
+//! would cost about four times the panels and steps. Under any of these refinements the RAO
+//! peak values change by at most 0.7 % (heave) and 1.5 % (pitch), their λ/L by at most 1 %
+//! (one step of the 0.01 grid).
+//!
+//! Defaults ([`HighSpeedSettings::default`]): Δτ = 0.014√(L/g) (159 steps at Fn 0.45, 119 at
+//! 0.60 on L = 3 m), 24 body panels per side, free-surface panels B/30 over the band the
+//! waterline occupies, growing by at most 1.08 per panel and resolving with 8 panels the
+//! longest waves that can reach each distance during the passage, damping zone one
+//! wavelength wide with ν₀ = ω beyond `2B + c_g L/U`, extent down to τ = 0.25.
 //!
 //! ## Validation: DELFT 372 (van 't Veer 1998), and what the misses mean
 //!

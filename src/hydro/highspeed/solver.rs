@@ -772,6 +772,10 @@ impl HighSpeedSolver {
             f5: exc.iter().map(|e| e.f5).collect(),
             radiation: Vec::new(),
             a_infinite: None,
+            a_infinite_transom: None,
+            radiation_at_speed: Vec::new(),
+            a_infinite_at_speed: None,
+            b_infinite_at_speed: None,
             warnings,
         };
         for j in 0..n {

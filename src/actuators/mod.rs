@@ -465,6 +465,28 @@ impl ActuatorSet {
         self.actuators.iter().map(Actuator::info).collect()
     }
 
+    /// Move the neutral angle of actuator `index` to `bias_rad` during a run (a servo
+    /// command is `bias + demand` from its next update on; the state is kept). Refused
+    /// unless the bias lies in the actuator's angle range, as `bias_deg` in a file.
+    pub fn set_bias(&mut self, index: usize, bias_rad: f64) -> Result<(), InvalidInput> {
+        let n = self.actuators.len();
+        let a = self.actuators.get_mut(index).ok_or_else(|| {
+            InvalidInput::new("actuators", index, format!("an actuator index < {n}"))
+        })?;
+        let l = a.servo.limits();
+        let (min, max) = (l.min_rad.to_degrees(), l.max_rad.to_degrees());
+        let deg = finite("bias_deg", bias_rad.to_degrees())?;
+        if !(l.min_rad..=l.max_rad).contains(&bias_rad) {
+            return Err(InvalidInput::new(
+                "bias_deg",
+                deg,
+                format!("a number in [{min}, {max}]"),
+            ));
+        }
+        a.servo.set_bias_rad(bias_rad);
+        Ok(())
+    }
+
     /// All servos back to rest at their bias.
     pub fn reset(&mut self) {
         for a in &mut self.actuators {

@@ -61,6 +61,12 @@ impl Servo {
         }
     }
 
+    /// Move the neutral angle to `bias_rad` (the angle a zero demand commands from the next
+    /// update on), keeping the state. The caller checks that it lies in the angle range.
+    pub fn set_bias_rad(&mut self, bias_rad: f64) {
+        self.limits.bias_rad = bias_rad;
+    }
+
     /// Back to rest at the bias angle.
     pub fn reset(&mut self) {
         *self = Self::new(self.limits);

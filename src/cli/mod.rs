@@ -8,12 +8,14 @@ mod compare;
 mod hydro;
 mod inspect;
 pub mod io;
+mod live;
 mod model;
 mod nsga2;
 mod optimize;
 mod rao;
 mod run;
 mod section;
+mod signals;
 mod stability;
 mod tune;
 
@@ -62,6 +64,9 @@ pub enum Failure {
     Input(anyhow::Error),
     /// The computation failed on valid input, e.g. a diverged run (exit code 1).
     Runtime(anyhow::Error),
+    /// Stopped by SIGINT or SIGTERM after completing what was under way (exit code 130 or
+    /// 143); the message says where it stopped and what was kept.
+    Interrupted(signals::StopSignal, String),
 }
 
 impl Failure {
@@ -84,6 +89,12 @@ pub type CmdResult = Result<(), Failure>;
 /// Parse the command line, run the command, map the outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    match &cli.command {
+        Command::Run(_) => signals::install("the current step"),
+        Command::Tune(_) => signals::install("the current step"),
+        Command::Optimize(_) => signals::install("the current generation"),
+        _ => {}
+    }
     let result: CmdResult = match cli.command {
         Command::Inspect(args) => inspect::run(&args),
         Command::Hydro(a) => hydro::run(a),
@@ -106,6 +117,10 @@ pub fn main() -> ExitCode {
         Err(Failure::Runtime(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
+        }
+        Err(Failure::Interrupted(sig, message)) => {
+            eprintln!("interrupted ({}): {message}", sig.name());
+            ExitCode::from(sig.exit_code())
         }
     }
 }

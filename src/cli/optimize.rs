@@ -105,6 +105,7 @@ pub(super) fn load_scenario_and_database(
         }
         None => super::hydro::compute(&scenario).map_err(|e| match e {
             Failure::Input(e) | Failure::Runtime(e) => e,
+            Failure::Interrupted(_, m) => anyhow!(m),
         })?,
     };
     Ok((value, file, db))
@@ -277,6 +278,7 @@ pub(super) fn log_run(
         force: true,
         log_every: None,
         json: false,
+        live: Default::default(),
     })?;
     Ok(true)
 }

@@ -8,6 +8,8 @@
 
 use super::hydro::{compute, load_scenario};
 use super::io::read_json;
+use super::live::{LiveHook, LiveObserver, LiveServer};
+use super::signals;
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Context};
 use ridecontrol::hull::Hull;
@@ -17,6 +19,7 @@ use ridecontrol::log::{
 };
 use ridecontrol::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
 use ridecontrol::scenario::run::{prepare_run, PrepareError, RunSettings};
+use ridecontrol::scenario::tunable::TunableSet;
 use ridecontrol::scenario::{Scenario, ScenarioFile};
 use ridecontrol::sim::{
     Observer, ObserverError, Sample, SampleDetail, SimError, Simulation, Stepper, Tee,
@@ -52,6 +55,9 @@ pub struct RunArgs {
     /// Print the summary as one flat JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Live view and tuning (`--live`, see `ridecontrol run --help`).
+    #[command(flatten)]
+    pub live: super::live::LiveArgs,
 }
 
 /// Read the scenario file and validate its time-domain sections (with the CLI overrides).
@@ -211,12 +217,15 @@ pub fn metrics_map(m: &Metrics) -> BTreeMap<String, f64> {
 }
 
 /// Shows an indicatif bar on stderr once the run has taken more than ~1 s (terminal only).
+/// Without a log it also ends the run after SIGINT/SIGTERM (one relaxed load per step; with
+/// a log, [`signals::LogThenStop`] does, so the log is marked).
 struct Progress {
     total: u64,
     start: Instant,
     bar: Option<indicatif::ProgressBar>,
     enabled: bool,
     count: u64,
+    check_stop: bool,
 }
 
 impl Observer for Progress {
@@ -224,6 +233,11 @@ impl Observer for Progress {
         SampleDetail::Step
     }
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
+        if self.check_stop && signals::flag().load(std::sync::atomic::Ordering::Relaxed) {
+            if let Some(sig) = signals::requested() {
+                return Err(signals::stop_error(sig));
+            }
+        }
         self.count += 1;
         if !self.enabled || !self.count.is_multiple_of(2048) {
             return Ok(());
@@ -260,7 +274,9 @@ pub fn run(args: RunArgs) -> CmdResult {
     let (text, file, scenario, run) = load_run(path, args.duration_s, args.seed, args.log_every)?;
     let db = compute(&scenario)?;
     let log_on = !args.no_log;
-    let prepared = prepare_run(&db, &run, None, log_on).map_err(|e| prep_failure(e, path))?;
+    let live_on = args.live.live;
+    let prepared =
+        prepare_run(&db, &run, None, log_on || live_on).map_err(|e| prep_failure(e, path))?;
     let mut hook = prepared.hook;
     let mut sim = Simulation::new(prepared.plant, &prepared.waves, prepared.sim)
         .map_err(|e| anyhow!("invalid `{}`: {e}", path.display()))?;
@@ -284,11 +300,11 @@ pub fn run(args: RunArgs) -> CmdResult {
         .iter()
         .map(|l| l.name.clone())
         .collect();
-    let mut logger = if log_on {
-        let out = args
-            .out
-            .clone()
-            .unwrap_or_else(|| default_log_path(&scenario.name, run.seed));
+    let opts = LogOptions {
+        log_every: run.log_every,
+        ..LogOptions::default()
+    };
+    let (info, scene) = {
         let info = RunInfo {
             scenario_name: scenario.name.clone(),
             scenario_text: text.clone(),
@@ -303,17 +319,36 @@ pub fn run(args: RunArgs) -> CmdResult {
                 .unwrap_or_default(),
             controller: serde_json::to_string(&run.controller).unwrap_or_default(),
             crate_version: CRATE_VERSION.into(),
-            git_commit: git_commit(),
+            git_commit: if log_on { git_commit() } else { None },
             actuators: infos.iter().map(|a| a.name.clone()).collect(),
             loops: loop_names,
         };
         let scene = scene_geometry(&scenario.vessel.hull, scenario.vessel.lcg_m, &run);
-        let opts = LogOptions {
-            log_every: run.log_every,
-            ..LogOptions::default()
-        };
+        (info, scene)
+    };
+    let tunables = if live_on {
         Some(
-            McapLogger::create(&out, args.force, &info, &scene, opts)
+            TunableSet::new(file.actuators.as_ref(), &run.controller)
+                .map_err(|e| anyhow!("invalid `{}`: {e}", path.display()))?,
+        )
+    } else {
+        None
+    };
+    let mut server = match &tunables {
+        Some(t) => Some(
+            LiveServer::start(&args.live, &info, &scene, &opts, t.clone())
+                .map_err(Failure::runtime)?,
+        ),
+        None => None,
+    };
+    let mut logger = if log_on {
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| default_log_path(&scenario.name, run.seed));
+        signals::clean_stale(out.parent().unwrap_or(Path::new("")));
+        Some(
+            McapLogger::create(&out, args.force, &info, &scene, opts.clone())
                 .map_err(|e| anyhow!("cannot start the log: {e}"))?,
         )
     } else {
@@ -325,31 +360,67 @@ pub fn run(args: RunArgs) -> CmdResult {
         bar: None,
         enabled: std::io::stderr().is_terminal(),
         count: 0,
+        check_stop: !log_on && !live_on,
     };
     let t0 = Instant::now();
+    let mut live_report = None;
+    let mut tuned = None;
     // The observers as concrete types (each `record` inlined into the loop): metrics,
     // the log if any, progress, in that order.
-    let result = match logger.as_mut() {
-        Some(log) => {
+    let result = match (server.as_ref(), tunables) {
+        (Some(srv), Some(start)) => {
+            let changes = std::cell::RefCell::new(Vec::new());
+            let mut lh = LiveHook::new(&mut hook, srv, start.clone(), &changes);
+            let mut lo =
+                LiveObserver::new(logger.as_mut(), &info, &scene, &opts, srv, &changes, start)
+                    .map_err(Failure::runtime)?;
             let mut inner = Tee {
-                first: log,
+                first: &mut lo,
                 second: &mut progress,
             };
             let mut tee = Tee {
                 first: &mut metrics,
                 second: &mut inner,
             };
-            sim.run_with(&mut hook, &mut tee)
+            let r = sim.run_with(&mut lh, &mut tee);
+            tuned = Some(lh.applied().clone());
+            live_report = Some(lo.report());
+            r
         }
-        None => {
-            let mut tee = Tee {
-                first: &mut metrics,
-                second: &mut progress,
-            };
-            sim.run_with(&mut hook, &mut tee)
-        }
+        _ => match logger.as_mut() {
+            Some(log) => {
+                let mut stage = signals::LogThenStop { log };
+                let mut inner = Tee {
+                    first: &mut stage,
+                    second: &mut progress,
+                };
+                let mut tee = Tee {
+                    first: &mut metrics,
+                    second: &mut inner,
+                };
+                sim.run_with(&mut hook, &mut tee)
+            }
+            None => {
+                let mut tee = Tee {
+                    first: &mut metrics,
+                    second: &mut progress,
+                };
+                sim.run_with(&mut hook, &mut tee)
+            }
+        },
     };
     let wall = t0.elapsed().as_secs_f64();
+    if let Some(s) = server.as_mut() {
+        s.stop();
+    }
+    if let Some(r) = &live_report {
+        print_live_report(r, args.live.realtime_factor);
+    }
+    if let (Some(p), Some(t)) = (&args.live.save_tuned, &tuned) {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        super::live::save_tuned(p, &text, dir, t).map_err(Failure::runtime)?;
+        println!("  tuned scenario: {}", p.display());
+    }
     let summary = metrics.summary();
     let mut map = metrics_map(&summary);
     let steps = sim.n_steps();
@@ -359,6 +430,24 @@ pub fn run(args: RunArgs) -> CmdResult {
             .close(&map)
             .map_err(|e| Failure::runtime(anyhow!("closing the log failed: {e}")))?;
         log_path = Some(closed.sink.path().to_path_buf());
+    }
+    if let Err(e) = &result {
+        if signals::is_stop(e) {
+            let sig = signals::requested().unwrap_or(signals::StopSignal::Int);
+            let t = sim.stepper().time_s();
+            let log = match &log_path {
+                Some(p) => format!("; log (marked interrupted): `{}`", p.display()),
+                None => String::new(),
+            };
+            return Err(Failure::Interrupted(
+                sig,
+                format!(
+                    "run of `{}` stopped at t = {t:.3} s of {} s{log}",
+                    path.display(),
+                    run.duration_s
+                ),
+            ));
+        }
     }
     if let Err(e) = result {
         let mut msg = format!("run of `{}` failed: {e}", path.display());
@@ -424,6 +513,26 @@ pub fn run(args: RunArgs) -> CmdResult {
         }
     }
     Ok(())
+}
+
+fn print_live_report(r: &super::live::LiveReport, factor: f64) {
+    let p = &r.pacer;
+    if p.frames > 0 {
+        println!(
+            "  live: {} change(s) applied, {} refused; pacing at {factor}x real time: {} frames, \
+             late by {:.3} ms on average, {:.3} ms at most",
+            r.changes,
+            r.refusals,
+            p.frames,
+            1e3 * p.late_sum_s / p.frames as f64,
+            1e3 * p.late_max_s
+        );
+    } else {
+        println!(
+            "  live: {} change(s) applied, {} refused; unpaced",
+            r.changes, r.refusals
+        );
+    }
 }
 
 fn print_table(

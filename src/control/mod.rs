@@ -358,6 +358,20 @@ pub trait Controller: Send {
     fn sample_period_s(&self) -> Option<f64> {
         None
     }
+    /// Change the constants of loop `index` during a run (gains, set-point, bias, filter,
+    /// anti-windup, output limits; see [`Pid::retune_loop`]), acting from the next sample.
+    /// Default: refused (a controller without loops).
+    fn retune_loop(&mut self, index: usize, _spec: &PidLoopSpec) -> Result<(), InvalidInput> {
+        Err(InvalidInput::new(
+            "loops",
+            index,
+            format!("a loop of a PID controller (`{}` has none)", self.name()),
+        ))
+    }
+    /// The loops' current constants (empty if the controller has no loops).
+    fn loop_specs(&self) -> &[PidLoopSpec] {
+        &[]
+    }
 }
 
 /// The no-op controller: every actuator held at its bias.
@@ -541,6 +555,15 @@ impl<C: Controller + ?Sized> Controller for Sampled<C> {
                 .map_or(self.period_s, |p| p.max(self.period_s)),
         )
     }
+
+    /// Retunes the inner controller: the change acts at its next sample.
+    fn retune_loop(&mut self, index: usize, spec: &PidLoopSpec) -> Result<(), InvalidInput> {
+        self.inner.retune_loop(index, spec)
+    }
+
+    fn loop_specs(&self) -> &[PidLoopSpec] {
+        self.inner.loop_specs()
+    }
 }
 
 fn default_derivative_filter_s() -> f64 {
@@ -631,20 +654,8 @@ impl ControllerConfig {
         let n = actuators.len();
         match self {
             Self::Passive {} => Ok(Box::new(Passive::new(n))),
-            Self::Pid {
-                sample_rate_hz,
-                loops,
-            } => {
-                if loops.is_empty() {
-                    return Err(InvalidInput::new("loops", "[]", "at least one loop"));
-                }
-                let specs = loops
-                    .iter()
-                    .enumerate()
-                    .map(|(i, l)| {
-                        loop_spec(l, actuators).map_err(|e| e.within(&format!("loops[{i}]")))
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
+            Self::Pid { sample_rate_hz, .. } => {
+                let specs = self.pid_specs(actuators)?;
                 let pid = Pid::new("pid", specs, n)?;
                 match sample_rate_hz {
                     None => Ok(Box::new(pid)),
@@ -653,6 +664,29 @@ impl ControllerConfig {
                         Ok(Box::new(Sampled::new(Box::new(pid), 1.0 / f, n)?))
                     }
                 }
+            }
+        }
+    }
+}
+
+impl ControllerConfig {
+    /// The validated loop specifications of a PID configuration for the given actuators
+    /// (what [`ControllerConfig::build`] builds its [`Pid`] from; error paths
+    /// `loops[i].<field>`); empty for a passive controller.
+    pub fn pid_specs(&self, actuators: &[ActuatorInfo]) -> Result<Vec<PidLoopSpec>, InvalidInput> {
+        match self {
+            Self::Passive {} => Ok(Vec::new()),
+            Self::Pid { loops, .. } => {
+                if loops.is_empty() {
+                    return Err(InvalidInput::new("loops", "[]", "at least one loop"));
+                }
+                loops
+                    .iter()
+                    .enumerate()
+                    .map(|(i, l)| {
+                        loop_spec(l, actuators).map_err(|e| e.within(&format!("loops[{i}]")))
+                    })
+                    .collect()
             }
         }
     }

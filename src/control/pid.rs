@@ -167,6 +167,30 @@ impl HotLoop {
         }
     }
 
+    /// Take the constants of `s` (same signal and targets), keeping the state. The loop goes
+    /// on with the full update unless its integrator, derivative and last sample's integral
+    /// are all +0, the state the quiet updates keep (then its kind follows the new gains).
+    /// The filter factors are formed anew at the next sample.
+    fn retune(&mut self, s: &PidLoopSpec) {
+        let fresh = Self::new(s);
+        self.setpoint = fresh.setpoint;
+        self.kp = fresh.kp;
+        self.ki = fresh.ki;
+        self.kd = fresh.kd;
+        self.tf = fresh.tf;
+        self.bias = fresh.bias;
+        self.lo = fresh.lo;
+        self.hi = fresh.hi;
+        self.aw = fresh.aw;
+        self.h_bits = f64::NAN.to_bits();
+        self.fa = 0.0;
+        self.fb = 0.0;
+        let zero_state = self.integral.to_bits() == 0
+            && self.derivative.to_bits() == 0
+            && self.i_prev.to_bits() == 0;
+        self.kind = if zero_state { fresh.kind } else { Kind::Full };
+    }
+
     fn reset(&mut self) {
         self.integral = 0.0;
         self.derivative = 0.0;
@@ -377,6 +401,55 @@ fn actuator_lists(
     (list, start)
 }
 
+/// The checks [`Pid::new`] makes on loop `i` (field paths `loops[i].*`).
+fn check_spec(i: usize, s: &PidLoopSpec, n_actuators: usize) -> Result<(), InvalidInput> {
+    let f = |field: &str| format!("loops[{i}].{field}");
+    for (field, v) in [
+        ("setpoint", s.setpoint),
+        ("kp", s.kp),
+        ("ki", s.ki),
+        ("kd", s.kd),
+        ("bias_deg", s.bias_rad),
+    ] {
+        crate::error::finite(&f(field), v)?;
+    }
+    if !(s.derivative_filter_s.is_finite() && s.derivative_filter_s >= 0.0) {
+        return Err(InvalidInput::new(
+            f("derivative_filter_s"),
+            s.derivative_filter_s,
+            "a number ≥ 0",
+        ));
+    }
+    let ordered = s.output_min_rad.is_finite()
+        && s.output_max_rad.is_finite()
+        && s.output_min_rad < s.output_max_rad;
+    if !ordered {
+        return Err(InvalidInput::new(
+            f("output_min_deg"),
+            s.output_min_rad.to_degrees(),
+            format!("< output_max_deg ({})", s.output_max_rad.to_degrees()),
+        ));
+    }
+    if let AntiWindup::BackCalculation { tracking_time_s } = s.anti_windup {
+        crate::error::positive(&f("tracking_time_s"), tracking_time_s)?;
+    }
+    if s.targets.is_empty() {
+        return Err(InvalidInput::new(
+            f("actuators"),
+            "[]",
+            "at least one actuator",
+        ));
+    }
+    if let Some(&t) = s.targets.iter().find(|&&t| t >= n_actuators) {
+        return Err(InvalidInput::new(
+            f("actuators"),
+            t,
+            format!("an actuator index < {n_actuators}"),
+        ));
+    }
+    Ok(())
+}
+
 impl Pid {
     /// A PID controller for a set of `n_actuators` actuators.
     pub fn new(
@@ -385,50 +458,7 @@ impl Pid {
         n_actuators: usize,
     ) -> Result<Self, InvalidInput> {
         for (i, s) in specs.iter().enumerate() {
-            let f = |field: &str| format!("loops[{i}].{field}");
-            for (field, v) in [
-                ("setpoint", s.setpoint),
-                ("kp", s.kp),
-                ("ki", s.ki),
-                ("kd", s.kd),
-                ("bias_deg", s.bias_rad),
-            ] {
-                crate::error::finite(&f(field), v)?;
-            }
-            if !(s.derivative_filter_s.is_finite() && s.derivative_filter_s >= 0.0) {
-                return Err(InvalidInput::new(
-                    f("derivative_filter_s"),
-                    s.derivative_filter_s,
-                    "a number ≥ 0",
-                ));
-            }
-            let ordered = s.output_min_rad.is_finite()
-                && s.output_max_rad.is_finite()
-                && s.output_min_rad < s.output_max_rad;
-            if !ordered {
-                return Err(InvalidInput::new(
-                    f("output_min_deg"),
-                    s.output_min_rad.to_degrees(),
-                    format!("< output_max_deg ({})", s.output_max_rad.to_degrees()),
-                ));
-            }
-            if let AntiWindup::BackCalculation { tracking_time_s } = s.anti_windup {
-                crate::error::positive(&f("tracking_time_s"), tracking_time_s)?;
-            }
-            if s.targets.is_empty() {
-                return Err(InvalidInput::new(
-                    f("actuators"),
-                    "[]",
-                    "at least one actuator",
-                ));
-            }
-            if let Some(&t) = s.targets.iter().find(|&&t| t >= n_actuators) {
-                return Err(InvalidInput::new(
-                    f("actuators"),
-                    t,
-                    format!("an actuator index < {n_actuators}"),
-                ));
-            }
+            check_spec(i, s, n_actuators)?;
         }
         if u32::try_from(specs.len()).is_err() {
             return Err(InvalidInput::new(
@@ -519,6 +549,66 @@ impl Pid {
     /// The loop specifications.
     pub fn specs(&self) -> &[PidLoopSpec] {
         &self.specs
+    }
+
+    /// Change the constants of loop `index` during a run: gains, set-point, bias, derivative
+    /// filter, anti-windup and output limits from `spec` (checked as [`Pid::new`] checks
+    /// them); the loop keeps its name, integrator, filter and previous measurement, and the
+    /// new constants act from the next sample. The signal and the driven actuators cannot
+    /// change. The samples of the last update ([`Controller::loops`]) stay those it was
+    /// formed with.
+    ///
+    /// A controller that is never retuned runs exactly as before (nothing here is on the
+    /// per-step path); after a retune the loop takes the full update (or the quiet one its
+    /// new gains allow when its state is the +0 the quiet updates keep, which is the same
+    /// bits: see the type docs), so a retuned run equals, bit for bit, a run whose loop had
+    /// those constants from the same state on (test `retune_equals_a_controller_built_with_the_new_gains`).
+    pub fn retune_loop(&mut self, index: usize, spec: &PidLoopSpec) -> Result<(), InvalidInput> {
+        let n = self.specs.len();
+        let Some(old) = self.specs.get(index) else {
+            return Err(InvalidInput::new(
+                "loops",
+                index,
+                format!("a loop index < {n}"),
+            ));
+        };
+        if spec.signal != old.signal || spec.targets != old.targets {
+            return Err(InvalidInput::new(
+                format!("loops[{index}]"),
+                format!(
+                    "signal {} on actuators {:?}",
+                    spec.signal.name(),
+                    spec.targets
+                ),
+                format!(
+                    "the running loop's signal {} and actuators {:?} (only constants change \
+                     during a run)",
+                    old.signal.name(),
+                    old.targets
+                ),
+            ));
+        }
+        // The targets are the running loop's (checked when it was built).
+        check_spec(index, spec, usize::MAX)?;
+        // Form the samples of the last update with the constants it used.
+        let _ = self.loops();
+        self.hot[index].retune(spec);
+        if self.hot[index].kind == Kind::Idle {
+            // An idle loop's output entry is +0.0 (the sums may read it once the controller
+            // leaves the quiet path in the middle of a sample).
+            self.u[index] = 0.0;
+        }
+        let name = std::mem::take(&mut self.specs[index].name);
+        self.specs[index] = PidLoopSpec {
+            name,
+            ..spec.clone()
+        };
+        let hot = &self.hot;
+        let (busy_loops, busy_start) =
+            actuator_lists(&self.specs, self.n_out, |l| hot[l].kind != Kind::Idle);
+        self.busy_loops = busy_loops;
+        self.busy_start = busy_start;
+        Ok(())
     }
 }
 
@@ -621,5 +711,13 @@ impl Controller for Pid {
         self.specs
             .iter()
             .fold(SignalSet::NONE, |a, s| a.union(SignalSet::of(s.signal)))
+    }
+
+    fn retune_loop(&mut self, index: usize, spec: &PidLoopSpec) -> Result<(), InvalidInput> {
+        Pid::retune_loop(self, index, spec)
+    }
+
+    fn loop_specs(&self) -> &[PidLoopSpec] {
+        &self.specs
     }
 }

@@ -163,6 +163,7 @@ mod file;
 mod info;
 mod json;
 mod mcap_out;
+mod messages;
 mod scene;
 pub mod schema;
 pub mod synthetic;
@@ -172,6 +173,7 @@ pub use file::{default_log_path, log_path_at, utc_compact, LogFile, LogSink};
 pub use info::{
     DemihullSections, LogOptions, RunInfo, SceneGeometry, Station, SurfaceGeometry, CRATE_VERSION,
 };
+pub use messages::{hull_scene_json, log_json, topic_schemas, StepMessages, TopicSchema, PER_STEP};
 pub use writer::{
     sha256_hex, ClosedLog, LogLevel, McapLogger, TOPIC_ACTUATORS, TOPIC_CONTROLLER, TOPIC_FORCES,
     TOPIC_LOG, TOPIC_MOTION, TOPIC_TF_ACTUATORS, TOPIC_TF_HULL, TOPIC_VIZ_HULL, TOPIC_VIZ_WAVE,

@@ -3,9 +3,9 @@
 
 use super::file::{LogFile, LogSink};
 use super::info::{LogOptions, RunInfo, SceneGeometry, CRATE_VERSION};
-use super::json::{JsonBuf, QUATERNION_DECIMALS, QUATERNION_DIGITS};
 use super::mcap_out::McapOut;
-use super::{scene, schema, LogError};
+use super::messages::{hull_scene_json, log_json, topic_schemas, StepMessages};
+use super::LogError;
 use crate::sim::{Observer, ObserverError, Sample};
 use crate::units::rad_to_deg;
 use mcap::Summary;
@@ -54,6 +54,8 @@ pub struct ClosedLog<W> {
     pub summary: Summary,
     /// `None` for a run that completed, else the failure reason.
     pub failure: Option<String>,
+    /// Why the run was interrupted ([`McapLogger::mark_interrupted`]), if it was.
+    pub interrupted: Option<String>,
     /// Number of steps logged on each per-step topic.
     pub logged_steps: u64,
 }
@@ -67,48 +69,6 @@ struct Saturation {
     angle_episodes: u64,
     rate_episodes: u64,
 }
-
-/// Field names of one actuator / loop, built once.
-#[derive(Debug)]
-struct Names {
-    act: Vec<[String; 6]>,
-    lp: Vec<[String; 6]>,
-    wave: Vec<String>,
-    force: Vec<[String; 2]>,
-}
-
-/// Resolution of signal values by unit, as decimals: each is written with
-/// `LogOptions::significant_digits` but no finer than 10^-decimals of its unit (unless
-/// `LogOptions::unit_resolution` is off). These steps lie far below what the model resolves,
-/// yet they trim the digits that carry no information (and that zstd cannot compress) from
-/// values of ordinary size: a heave of 0.241117 m is written 0.24112.
-const DEC_M: i32 = 5; // 0.01 mm
-const DEC_MPS: i32 = 5; // 0.01 mm/s
-const DEC_MPS2: i32 = 4; // 0.1 mm/s² (1e-5 g)
-const DEC_DEG: i32 = 4; // 1e-4 deg (1.7 µrad)
-const DEC_DPS: i32 = 4; // 1e-4 deg/s
-const DEC_DPS2: i32 = 3; // 1e-3 deg/s²
-const DEC_N: i32 = 1; // 0.1 N
-const DEC_NM: i32 = 0; // 1 N·m
-const DEC_SI: i32 = 6; // loop signals in SI units (m, m/s, rad, rad/s): 1e-6
-
-/// Per-step message slots, in write order.
-const SLOT_MOTION: usize = 0;
-const SLOT_ACTUATORS: usize = 1;
-const SLOT_CONTROLLER: usize = 2;
-const SLOT_WAVE: usize = 3;
-const SLOT_FORCES: usize = 4;
-const SLOT_TF_HULL: usize = 5;
-const SLOT_TF_ACTUATORS: usize = 6;
-/// Number of per-step topics (one message each per logged step).
-const PER_STEP_TOPICS: usize = 7;
-const SLOT_TOPICS: [&str; 5] = [
-    TOPIC_MOTION,
-    TOPIC_ACTUATORS,
-    TOPIC_CONTROLLER,
-    TOPIC_WAVE,
-    TOPIC_FORCES,
-];
 
 /// MCAP logger of one simulation run (implements [`Observer`]).
 ///
@@ -129,15 +89,17 @@ pub struct McapLogger<W: LogSink> {
     log_channel: u16,
     actuators: Vec<String>,
     loops: Vec<String>,
-    names: Names,
-    tf_translation: Vec<[f64; 3]>,
-    /// Wave-profile points: (x, y, source) with source 0 bow, 1 CG, 2 stern, 3 + i actuator i.
-    profile: Vec<(f64, f64, usize)>,
+    /// The per-step messages (the live view reads them too).
+    msgs: StepMessages,
     log_every: u64,
-    wave_every: u64,
-    bufs: Vec<JsonBuf>,
-    /// The `/viz/wave` message.
-    wave_buf: JsonBuf,
+    /// Whether the last recorded sample was logged (its messages are in `msgs`), and with a
+    /// `/viz/wave` message.
+    step_logged: bool,
+    wave_logged: bool,
+    /// Set by [`McapLogger::mark_interrupted`]: why the run stopped early.
+    interrupted: Option<String>,
+    /// `/log` messages written since the last [`McapLogger::take_log_lines`], when kept.
+    kept_lines: Option<Vec<(u64, Vec<u8>)>>,
     last_step: Option<u64>,
     last_t_ns: Option<u64>,
     last_t_s: f64,
@@ -222,39 +184,37 @@ impl<W: LogSink> McapLogger<W> {
         )
         .map_err(mcap_err("header"))?;
 
-        let json_schema = |w: &mut McapOut<W>, name: &str, s: serde_json::Value| {
-            let text = serde_json::to_vec(&s).expect("schema serialises");
-            w.add_schema(name, "jsonschema", &text)
-                .map_err(mcap_err("schema"))
-        };
-        let channel = |w: &mut McapOut<W>, sid: u16, topic: &str| {
-            w.add_channel(sid, topic, "json")
-                .map_err(mcap_err("channel"))
-        };
-        let a = &info.actuators;
-        let sid = [
-            json_schema(&mut w, schema::MOTION, schema::motion())?,
-            json_schema(&mut w, schema::ACTUATORS, schema::actuators(a))?,
-            json_schema(&mut w, schema::CONTROLLER, schema::controller(&info.loops))?,
-            json_schema(&mut w, schema::WAVE, schema::wave(a))?,
-            json_schema(&mut w, schema::FORCES, schema::forces(a))?,
-        ];
-        let tf_sid = json_schema(&mut w, schema::FRAME_TRANSFORM, schema::frame_transform())?;
-        let tfs_sid = json_schema(&mut w, schema::FRAME_TRANSFORMS, schema::frame_transforms())?;
-        let scene_sid = json_schema(&mut w, schema::SCENE_UPDATE, schema::scene_update())?;
-        let log_sid = json_schema(&mut w, schema::LOG, schema::log())?;
+        let schemas = topic_schemas(info, &options);
         let mut channels = Vec::new();
-        for (s, topic) in sid.iter().zip(SLOT_TOPICS) {
-            channels.push(channel(&mut w, *s, topic)?);
+        let mut viz_hull = 0;
+        let mut viz_wave_channel = None;
+        let mut log_channel = 0;
+        // Every schema once, in the order of first use, then the channels.
+        let mut sids: Vec<(&str, u16)> = Vec::new();
+        for t in &schemas {
+            if !sids.iter().any(|(n, _)| *n == t.schema_name) {
+                let sid = w
+                    .add_schema(t.schema_name, "jsonschema", &t.schema)
+                    .map_err(mcap_err("schema"))?;
+                sids.push((t.schema_name, sid));
+            }
         }
-        channels.push(channel(&mut w, tf_sid, TOPIC_TF_HULL)?);
-        channels.push(channel(&mut w, tfs_sid, TOPIC_TF_ACTUATORS)?);
-        let viz_hull = channel(&mut w, scene_sid, TOPIC_VIZ_HULL)?;
-        let viz_wave_channel = match options.wave_profile_hz {
-            Some(_) => Some(channel(&mut w, scene_sid, TOPIC_VIZ_WAVE)?),
-            None => None,
-        };
-        let log_channel = channel(&mut w, log_sid, TOPIC_LOG)?;
+        for t in &schemas {
+            let sid = sids
+                .iter()
+                .find(|(n, _)| *n == t.schema_name)
+                .map(|p| p.1)
+                .expect("added above");
+            let ch = w
+                .add_channel(sid, t.topic, "json")
+                .map_err(mcap_err("channel"))?;
+            match t.topic {
+                TOPIC_VIZ_HULL => viz_hull = ch,
+                TOPIC_VIZ_WAVE => viz_wave_channel = Some(ch),
+                TOPIC_LOG => log_channel = ch,
+                _ => channels.push(ch),
+            }
+        }
 
         // Metadata and attachment before the first message (both close the current chunk).
         let mut m = BTreeMap::new();
@@ -302,48 +262,11 @@ impl<W: LogSink> McapLogger<W> {
         )
         .map_err(mcap_err("scenario attachment"))?;
 
-        let hull = serde_json::to_vec(&scene::hull_scene(scene, 0)).expect("scene serialises");
+        let hull = hull_scene_json(scene);
         w.message(viz_hull, 0, 0, 0, &hull)
             .map_err(mcap_err("/viz/hull"))?;
 
-        let tf_translation = a
-            .iter()
-            .map(|n| {
-                let s = scene.surface(n).expect("validated: a surface per actuator");
-                [s.x_m, s.y_m, s.z_m]
-            })
-            .collect();
-        let mut profile = vec![
-            (scene.bow_x_m, 0.0, 0),
-            (0.0, 0.0, 1),
-            (scene.stern_x_m, 0.0, 2),
-        ];
-        for (i, n) in a.iter().enumerate() {
-            let s = scene.surface(n).expect("validated");
-            profile.push((s.x_m, s.y_m, 3 + i));
-        }
-        profile.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)));
-        let logged_dt = info.dt_s * options.log_every as f64;
-        let wave_every = match options.wave_profile_hz {
-            Some(hz) => ((1.0 / hz) / logged_dt - 1e-9).ceil().max(1.0) as u64,
-            None => u64::MAX,
-        };
-        let names = Names {
-            act: a
-                .iter()
-                .map(|n| schema::ACTUATOR_FIELDS.map(|f| format!("{n}_{f}")))
-                .collect(),
-            lp: info
-                .loops
-                .iter()
-                .map(|n| schema::LOOP_FIELDS.map(|f| format!("{n}_{f}")))
-                .collect(),
-            wave: a.iter().map(|n| format!("{n}_elevation_m")).collect(),
-            force: a
-                .iter()
-                .map(|n| [format!("{n}_force_n"), format!("{n}_pitch_moment_nm")])
-                .collect(),
-        };
+        let msgs = StepMessages::new(info, scene, &options);
         let mut logger = Self {
             writer: Some(w),
             channels,
@@ -351,25 +274,12 @@ impl<W: LogSink> McapLogger<W> {
             log_channel,
             actuators: info.actuators.clone(),
             loops: info.loops.clone(),
-            names,
-            tf_translation,
-            profile,
+            msgs,
             log_every: options.log_every,
-            wave_every,
-            bufs: (0..PER_STEP_TOPICS)
-                .map(|_| {
-                    let mut b = JsonBuf::new(options.significant_digits);
-                    b.resolution = options.unit_resolution;
-                    b.aligned = options.aligned;
-                    b
-                })
-                .collect(),
-            wave_buf: {
-                let mut b = JsonBuf::new(options.significant_digits);
-                b.resolution = options.unit_resolution;
-                b.aligned = options.aligned;
-                b
-            },
+            step_logged: false,
+            wave_logged: false,
+            interrupted: None,
+            kept_lines: None,
             last_step: None,
             last_t_ns: None,
             last_t_s: 0.0,
@@ -377,7 +287,7 @@ impl<W: LogSink> McapLogger<W> {
             log_seq: 0,
             viz_seq: 0,
             logged_steps: 0,
-            sat: vec![Saturation::default(); a.len()],
+            sat: vec![Saturation::default(); info.actuators.len()],
             warnings: 0,
             finished: false,
             failure: None,
@@ -391,6 +301,83 @@ impl<W: LogSink> McapLogger<W> {
             ),
         )?;
         Ok(logger)
+    }
+
+    /// The per-step messages of the last recorded sample, as (topic, JSON text) in the order
+    /// of [`crate::log::PER_STEP`], then `/viz/wave` when one was written at that step; `None`
+    /// when that sample was not logged (`log_every`). The live view sends these bytes.
+    pub fn step_messages(&self) -> Option<impl Iterator<Item = (&'static str, &[u8])> + '_> {
+        self.step_logged.then(|| {
+            let wave = self
+                .wave_logged
+                .then(|| (TOPIC_VIZ_WAVE, self.msgs.wave_message()));
+            self.msgs.messages().chain(wave)
+        })
+    }
+
+    /// Add a topic with a JSON schema (`jsonschema`, messages `json`) to the log, e.g. a
+    /// record of live parameter changes; returns its channel for
+    /// [`McapLogger::write_message`]. Allowed at any time before the log is finished.
+    pub fn add_topic(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        schema: &serde_json::Value,
+    ) -> Result<u16, LogError> {
+        let text = serde_json::to_vec(schema).expect("schema serialises");
+        let w = self.writer()?;
+        let sid = w
+            .add_schema(schema_name, "jsonschema", &text)
+            .map_err(mcap_err("schema"))?;
+        w.add_channel(sid, topic, "json")
+            .map_err(mcap_err("channel"))
+    }
+
+    /// Write one JSON message on a channel from [`McapLogger::add_topic`] at `t_ns` (log and
+    /// publish time) with sequence number `sequence`.
+    pub fn write_message(
+        &mut self,
+        channel: u16,
+        sequence: u32,
+        t_ns: u64,
+        json: &[u8],
+    ) -> Result<(), LogError> {
+        if self.finished {
+            return Err(LogError::Closed("the run was finished".into()));
+        }
+        self.writer()?
+            .message(channel, sequence, t_ns, t_ns, json)
+            .map_err(mcap_err("message"))
+    }
+
+    /// Keep every `/log` message written from now on for [`McapLogger::take_log_lines`]
+    /// (the live view forwards them).
+    pub fn keep_log_lines(&mut self) {
+        self.kept_lines.get_or_insert_with(Vec::new);
+    }
+
+    /// The `/log` messages (time \[ns\], JSON text) written since the last call, when
+    /// [`McapLogger::keep_log_lines`] was called.
+    pub fn take_log_lines(&mut self) -> Vec<(u64, Vec<u8>)> {
+        self.kept_lines
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
+    }
+
+    /// Time of the last recorded sample \[ns\] (0 before the first).
+    pub fn last_t_ns(&self) -> u64 {
+        self.last_t_ns.unwrap_or(0)
+    }
+
+    /// Mark the run as interrupted (a signal, a user's stop) before it is finished: the end
+    /// line on `/log` and the `summary` metadata then say `interrupted` with `reason` and
+    /// the simulated time reached, instead of a failure, whatever failure
+    /// [`Observer::finish`] is given (the stop itself). A failure recorded earlier stays.
+    pub fn mark_interrupted(&mut self, reason: &str) {
+        if self.interrupted.is_none() {
+            self.interrupted = Some(reason.to_string());
+        }
     }
 
     /// Steps logged so far on each per-step topic.
@@ -416,19 +403,14 @@ impl<W: LogSink> McapLogger<W> {
             Some(last) if t_ns <= last => last + 1,
             _ => t_ns,
         };
-        let mut j = JsonBuf::default();
-        j.begin();
-        j.stamp("timestamp", t);
-        j.uint("level", level as u64);
-        j.string("message", message);
-        j.string("name", "ridecontrol");
-        j.string("file", "");
-        j.uint("line", 0);
-        j.end();
+        let text = log_json(t, level as u64, message);
         let (ch, seq) = (self.log_channel, self.log_seq);
         self.writer()?
-            .message(ch, seq, t, t, &j.buf)
+            .message(ch, seq, t, t, &text)
             .map_err(mcap_err("/log"))?;
+        if let Some(kept) = &mut self.kept_lines {
+            kept.push((t, text));
+        }
         self.log_seq += 1;
         self.last_log_ns = Some(t);
         Ok(())
@@ -553,112 +535,6 @@ impl<W: LogSink> McapLogger<W> {
         Ok(())
     }
 
-    /// Format every per-step message of `s` into the buffers.
-    fn format_step(&mut self, s: &Sample) {
-        let d = rad_to_deg;
-        // t_s is the log time in seconds (exact to the nanosecond, shortest text).
-        let t_ns = t_to_ns(s.t_s).unwrap_or(0);
-        let names = &self.names;
-        fill(&mut self.bufs[SLOT_MOTION], |j| {
-            j.begin();
-            j.time_s("t_s", t_ns);
-            j.num_res("heave_m", s.heave_m, DEC_M);
-            j.num_res("heave_vel_mps", s.heave_vel_mps, DEC_MPS);
-            j.num_res("heave_acc_mps2", s.heave_acc_mps2, DEC_MPS2);
-            j.num_res("pitch_deg", -d(s.pitch_rad), DEC_DEG);
-            j.num_res("pitch_rate_dps", -d(s.pitch_rate_rad_s), DEC_DPS);
-            j.num_res("pitch_acc_dps2", -d(s.pitch_acc_rad_s2), DEC_DPS2);
-            j.num_res("accel_bow_mps2", s.accel_bow_mps2, DEC_MPS2);
-            j.num_res("accel_cg_mps2", s.accel_cg_mps2, DEC_MPS2);
-            j.num_res("accel_stern_mps2", s.accel_stern_mps2, DEC_MPS2);
-            j.end();
-        });
-        fill(&mut self.bufs[SLOT_ACTUATORS], |j| {
-            j.begin();
-            j.time_s("t_s", t_ns);
-            for (a, n) in s.actuators.iter().zip(&names.act) {
-                j.num_res(&n[0], d(a.command_rad), DEC_DEG);
-                j.num_res(&n[1], d(a.actual_rad), DEC_DEG);
-                j.num_res(&n[2], d(a.rate_rad_s), DEC_DPS);
-                j.num_res(&n[3], d(a.alpha_eff_rad), DEC_DEG);
-                j.boolean(&n[4], a.at_angle_limit);
-                j.boolean(&n[5], a.at_rate_limit);
-            }
-            j.end();
-        });
-        fill(&mut self.bufs[SLOT_CONTROLLER], |j| {
-            j.begin();
-            j.time_s("t_s", t_ns);
-            for (l, n) in s.loops.iter().zip(&names.lp) {
-                j.num_res(&n[0], l.measured, DEC_SI);
-                j.num_res(&n[1], l.error, DEC_SI);
-                j.num_res(&n[2], d(l.p), DEC_DEG);
-                j.num_res(&n[3], d(l.i), DEC_DEG);
-                j.num_res(&n[4], d(l.d), DEC_DEG);
-                j.num_res(&n[5], d(l.output), DEC_DEG);
-            }
-            j.end();
-        });
-        fill(&mut self.bufs[SLOT_WAVE], |j| {
-            j.begin();
-            j.time_s("t_s", t_ns);
-            j.num_res("elevation_bow_m", s.wave_bow_m, DEC_M);
-            j.num_res("elevation_cg_m", s.wave_cg_m, DEC_M);
-            j.num_res("elevation_stern_m", s.wave_stern_m, DEC_M);
-            for (a, n) in s.actuators.iter().zip(&names.wave) {
-                j.num_res(n, a.wave_elevation_m, DEC_M);
-            }
-            j.end();
-        });
-        fill(&mut self.bufs[SLOT_FORCES], |j| {
-            j.begin();
-            j.time_s("t_s", t_ns);
-            j.num_res("wave_force_n", s.wave_force_n, DEC_N);
-            j.num_res("wave_pitch_moment_nm", -s.wave_moment_nm, DEC_NM);
-            j.num_res("radiation_force_n", s.radiation_force_n, DEC_N);
-            j.num_res("radiation_pitch_moment_nm", -s.radiation_moment_nm, DEC_NM);
-            // Per-actuator fields first, so a non-finite input is reported by its own name.
-            for (a, n) in s.actuators.iter().zip(&names.force) {
-                j.num_res(&n[0], a.force_n, DEC_N);
-                j.num_res(&n[1], -a.moment_nm, DEC_NM);
-            }
-            let f: f64 = s.actuators.iter().map(|a| a.force_n).sum();
-            let m: f64 = s.actuators.iter().map(|a| a.moment_nm).sum();
-            j.num_res("actuator_force_total_n", f, DEC_N);
-            j.num_res("actuator_pitch_moment_total_nm", -m, DEC_NM);
-            j.end();
-        });
-        // world → hull: z = heave; rotation by the internal pitch θ (bow-down positive) about
-        // +y, q = (0, sin θ/2, 0, cos θ/2): in x-forward, z-up axes a positive rotation about
-        // +y takes +x towards −z, i.e. bow down — the same attitude.
-        fill(&mut self.bufs[SLOT_TF_HULL], |j| {
-            j.begin();
-            write_tf(j, t_ns, "world", "hull", [0.0, 0.0, s.heave_m], s.pitch_rad);
-            j.end();
-        });
-        let (actuators, translation) = (&self.actuators, &self.tf_translation);
-        fill(&mut self.bufs[SLOT_TF_ACTUATORS], |j| {
-            j.begin();
-            j.open_array("transforms");
-            for (i, a) in s.actuators.iter().enumerate() {
-                // A positive actuator angle lifts the leading edge (the lift-producing sense),
-                // i.e. a negative rotation about +y.
-                j.element();
-                write_tf(
-                    j,
-                    t_ns,
-                    "hull",
-                    &actuators[i],
-                    translation[i],
-                    -a.actual_rad,
-                );
-                j.close();
-            }
-            j.close_array();
-            j.end();
-        });
-    }
-
     fn record_inner(&mut self, s: &Sample) -> Result<(), LogError> {
         if let Some(f) = &self.failure {
             return Err(LogError::Closed(format!("the run failed earlier: {f}")));
@@ -683,42 +559,16 @@ impl<W: LogSink> McapLogger<W> {
         self.last_t_ns = Some(t_ns);
         self.last_t_s = s.t_s;
         if !s.step.is_multiple_of(self.log_every) {
+            self.step_logged = false;
             return Ok(());
         }
-        self.format_step(s);
-        for (slot, b) in self.bufs.iter().enumerate() {
-            if let Some(e) = &b.error {
-                let topic = match slot {
-                    0..=4 => SLOT_TOPICS[slot],
-                    SLOT_TF_HULL => TOPIC_TF_HULL,
-                    _ => TOPIC_TF_ACTUATORS,
-                }
-                .to_string();
-                return Err(LogError::NonFinite {
-                    topic,
-                    field: e.field.clone(),
-                    value: e.value,
-                    step: s.step,
-                    t_s: s.t_s,
-                });
-            }
-        }
+        self.step_logged = false;
+        self.wave_logged = false;
+        self.msgs.format(s)?;
         let wave = match self.viz_wave_channel {
-            Some(ch) if self.logged_steps.is_multiple_of(self.wave_every) => {
-                let points = self.profile.iter().map(|&(x, y, src)| {
-                    let z = match src {
-                        0 => s.wave_bow_m,
-                        1 => s.wave_cg_m,
-                        2 => s.wave_stern_m,
-                        k => s.actuators[k - 3].wave_elevation_m,
-                    };
-                    [x, y, z]
-                });
-                // Finite: the same elevations passed the /sim/wave check above.
-                let j = &mut self.wave_buf;
-                fill(j, |j| {
-                    scene::write_wave_scene(j, t_ns, points.clone(), DEC_M)
-                });
+            // Finite: the same elevations passed the /sim/wave check above.
+            Some(ch) if self.logged_steps.is_multiple_of(self.msgs.wave_every()) => {
+                self.msgs.format_wave(s, t_ns);
                 Some(ch)
             }
             _ => None,
@@ -728,16 +578,18 @@ impl<W: LogSink> McapLogger<W> {
             .writer
             .as_mut()
             .ok_or_else(|| LogError::Closed("the log is closed".into()))?;
-        for (b, &ch) in self.bufs.iter().zip(&self.channels) {
-            w.message(ch, seq, t_ns, t_ns, &b.buf)
+        for ((_, b), &ch) in self.msgs.messages().zip(&self.channels) {
+            w.message(ch, seq, t_ns, t_ns, b)
                 .map_err(mcap_err("per-step message"))?;
         }
         if let Some(ch) = wave {
-            w.message(ch, self.viz_seq, t_ns, t_ns, &self.wave_buf.buf)
+            w.message(ch, self.viz_seq, t_ns, t_ns, self.msgs.wave_message())
                 .map_err(mcap_err("/viz/wave"))?;
             self.viz_seq += 1;
+            self.wave_logged = true;
         }
         self.logged_steps += 1;
+        self.step_logged = true;
         Ok(())
     }
 
@@ -747,20 +599,27 @@ impl<W: LogSink> McapLogger<W> {
         }
         self.finished = true;
         if let Some(f) = failure {
-            if self.failure.is_none() {
+            if self.failure.is_none() && self.interrupted.is_none() {
                 self.failure = Some(f.to_string());
             }
         }
         let t = self.last_t_ns.unwrap_or(0);
-        let line = match &self.failure {
-            None => (
+        let line = match (&self.failure, &self.interrupted) {
+            (None, Some(why)) => (
+                LogLevel::Warning,
+                format!(
+                    "run INTERRUPTED at t = {:.3} s ({why}): {} steps logged",
+                    self.last_t_s, self.logged_steps
+                ),
+            ),
+            (None, None) => (
                 LogLevel::Info,
                 format!(
                     "run finished at t = {:.3} s: {} steps logged",
                     self.last_t_s, self.logged_steps
                 ),
             ),
-            Some(f) => (
+            (Some(f), _) => (
                 LogLevel::Error,
                 format!(
                     "run FAILED at t = {:.3} s ({} steps logged): {f}",
@@ -771,8 +630,8 @@ impl<W: LogSink> McapLogger<W> {
         self.write_log(t, line.0, &line.1)
     }
 
-    /// Write the `summary` metadata (the caller's `metrics`, plus `status` = `ok` / `failed`,
-    /// `failure_reason`, `logged_steps`, `log_every`, `last_t_s`, `wave_profile_every_steps`,
+    /// Write the `summary` metadata (the caller's `metrics`, plus `status` = `ok` / `failed` /
+    /// `interrupted` (with `interrupted_reason` and `interrupted_at_t_s`), `failure_reason`, `logged_steps`, `log_every`, `last_t_s`, `wave_profile_every_steps`,
     /// `warnings` and saturation-episode counts `saturation.<actuator>.angle_episodes` /
     /// `.rate_episodes`), finish the MCAP file and complete the sink. A metric whose name
     /// collides with one of those keys is stored as `metric.<name>`. Metric values are
@@ -789,21 +648,28 @@ impl<W: LogSink> McapLogger<W> {
 
     fn summary_metadata(&self, metrics: &BTreeMap<String, f64>) -> BTreeMap<String, String> {
         let mut m = BTreeMap::new();
-        let status = if self.failure.is_some() {
-            "failed"
-        } else {
-            "ok"
+        let status = match (&self.failure, &self.interrupted) {
+            (Some(_), _) => "failed",
+            (None, Some(_)) => "interrupted",
+            (None, None) => "ok",
         };
         m.insert("status".to_string(), status.to_string());
         m.insert(
             "failure_reason".to_string(),
             self.failure.clone().unwrap_or_default(),
         );
+        if let (None, Some(why)) = (&self.failure, &self.interrupted) {
+            m.insert("interrupted_reason".to_string(), why.clone());
+            m.insert(
+                "interrupted_at_t_s".to_string(),
+                format!("{:?}", self.last_t_s),
+            );
+        }
         m.insert("logged_steps".into(), self.logged_steps.to_string());
         m.insert("log_every".into(), self.log_every.to_string());
         m.insert("last_t_s".into(), format!("{:?}", self.last_t_s));
         let wave_every = match self.viz_wave_channel {
-            Some(_) => self.wave_every.to_string(),
+            Some(_) => self.msgs.wave_every().to_string(),
             None => "none".to_string(),
         };
         m.insert("wave_profile_every_steps".into(), wave_every);
@@ -850,6 +716,7 @@ impl<W: LogSink> McapLogger<W> {
             sink,
             summary,
             failure: self.failure.clone(),
+            interrupted: self.interrupted.clone().filter(|_| self.failure.is_none()),
             logged_steps: self.logged_steps,
         })
     }
@@ -906,37 +773,6 @@ fn first_non_finite(s: &Sample) -> Option<(String, f64)> {
         }
     }
     None
-}
-
-/// Write one message into `j` with `write`: as a refill of the previous message's template
-/// where it fits, else (a value outgrew its slot, or the first message) in full.
-fn fill(j: &mut JsonBuf, write: impl Fn(&mut JsonBuf)) {
-    j.clear();
-    write(j);
-    if j.overflow {
-        j.reset();
-        write(j);
-    }
-}
-
-/// The fields of one `foxglove.FrameTransform` (rotation `theta` about +y) into the object
-/// the caller opened.
-fn write_tf(j: &mut JsonBuf, t_ns: u64, parent: &str, child: &str, xyz: [f64; 3], theta: f64) {
-    let (s, c) = (0.5 * theta).sin_cos();
-    j.stamp("timestamp", t_ns);
-    j.string("parent_frame_id", parent);
-    j.string("child_frame_id", child);
-    j.open("translation");
-    j.num_res("x", xyz[0], DEC_M);
-    j.num_res("y", xyz[1], DEC_M);
-    j.num_res("z", xyz[2], DEC_M);
-    j.close();
-    j.open("rotation");
-    j.raw("x", "0.0");
-    j.num_digits_res("y", s, QUATERNION_DIGITS, QUATERNION_DECIMALS);
-    j.raw("z", "0.0");
-    j.num_digits_res("w", c, QUATERNION_DIGITS, QUATERNION_DECIMALS);
-    j.close();
 }
 
 impl<W: LogSink> Observer for McapLogger<W> {

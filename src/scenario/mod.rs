@@ -41,6 +41,7 @@
 //! ([`crate::actuators::ActuatorsConfig::total_areas_m2`]).
 
 pub mod run;
+pub mod tunable;
 
 use crate::error::{in_range, positive, InvalidInput};
 use crate::hull::{Hull, HullFile, Hydrostatics};

@@ -62,7 +62,8 @@ use crate::actuators::{
     ActuatorSet, FoilInflow, LiftConstants, LiftMode, LinearLiftTerms, Surface, SurfaceForce,
     MAX_ACTUATORS, MIN_LIFT_SPEED_MPS,
 };
-use crate::control::{ActuatorDemand, Controller, Measurement, SignalSet};
+use crate::control::{ActuatorDemand, Controller, Measurement, PidLoopSpec, SignalSet};
+use crate::error::InvalidInput;
 use crate::model::{
     ModelError, Plant, OUT_HEAVE, OUT_HEAVE_ACC, OUT_HEAVE_VEL, OUT_PITCH, OUT_PITCH_ACC,
     OUT_PITCH_RATE, OUT_POINTS, STATE_HEAVE_VEL, STATE_PITCH, STATE_PITCH_RATE,
@@ -534,6 +535,27 @@ impl ClosedLoop {
     /// The controller.
     pub fn controller(&self) -> &dyn Controller {
         self.controller.as_ref()
+    }
+
+    /// Change the constants of control loop `index` during a run ([`Controller::retune_loop`]:
+    /// gains, set-point, bias, filter, anti-windup, output limits), acting at the
+    /// controller's next sample. Call it between steps (a live tuning session does it before
+    /// a step's [`LoopHook::forces`]); a run without such calls is not affected in any way.
+    pub fn retune_loop(&mut self, index: usize, spec: &PidLoopSpec) -> Result<(), InvalidInput> {
+        self.controller.retune_loop(index, spec)
+    }
+
+    /// Move the neutral angle of actuator `index` to `bias_rad` during a run
+    /// ([`ActuatorSet::set_bias`]): its servo is commanded `bias + demand` from the next step
+    /// on. The surface forces stay perturbations about the run's starting equilibrium (the
+    /// bias the run began with, [`LiftConstants`]), so a new bias acts on the hull as the
+    /// lift of the deflection `new − old bias`: a steady change of trim and sinkage, which a
+    /// run started with the new bias would not show (its equilibrium includes it).
+    pub fn set_actuator_bias(&mut self, index: usize, bias_rad: f64) -> Result<(), InvalidInput> {
+        self.actuators.set_bias(index, bias_rad)?;
+        // Twins share their step only while their servos agree bit for bit.
+        self.find_twins();
+        Ok(())
     }
 }
 

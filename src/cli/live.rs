@@ -1,0 +1,985 @@
+//! `ridecontrol run SCENARIO --live`: the run streamed to Foxglove over its WebSocket protocol
+//! (the Foxglove SDK's server, subprotocol `foxglove.sdk.v1`), paced at a multiple of real
+//! time, with the controller gains and actuator biases tunable from Foxglove's Parameters
+//! panel while it runs.
+//!
+//! - **Topics**: exactly the log's (same names, schema names and texts, JSON messages, times
+//!   = simulated time in ns from 0: [`ridecontrol::log::topic_schemas`]): the per-step
+//!   topics, `/viz/hull` (sent again to each client that subscribes later), `/viz/wave`,
+//!   `/log`, plus `/sim/parameters` (`catamaran.Parameters`: every tunable value after each
+//!   change, first at t = 0), which the MCAP log carries too. With a log, the bytes sent are
+//!   the bytes the log writes ([`McapLogger::step_messages`]). The server advertises the
+//!   `time` capability and broadcasts the simulated time with every frame.
+//! - **Parameters** ([`ridecontrol::scenario::tunable`]): `controller.loops.<loop>.kp|ki|kd`,
+//!   `actuators.tfoil|trimtab.bias_deg` and `sim.realtime_factor` (0 = as fast as possible).
+//!   A set request is validated at once like the scenario field; a refused value is answered
+//!   with the value in force and a warning status to that client, and recorded on `/log`.
+//!   An accepted one is applied by the simulation thread before the next step (so at the
+//!   controller's next sample), recorded on `/log` and `/sim/parameters`, and published to
+//!   every client.
+//! - **Pacing**: the sample of simulated time t goes out at wall time `w0 + (t − t0)/F`
+//!   (sleeping until then; `F = inf` never sleeps); a change of F re-anchors (w0, t0) at the
+//!   current step, and so does falling more than 0.5 s behind (a loaded machine), so a late
+//!   stretch is not followed by a burst. The lateness of each frame is measured and printed
+//!   at the end (`pacing: ...`).
+
+use super::signals;
+use anyhow::{anyhow, Context as _};
+use foxglove::websocket::{
+    AnyClient, Capability, ChannelView, Client, GetParametersResponder, Parameter,
+    ParameterHandler, ParameterValue, ServerListener, SetParametersResponder,
+};
+use foxglove::{Context, PartialMetadata, RawChannel, Schema, WebSocketServer};
+use ridecontrol::log::{
+    hull_scene_json, log_json, topic_schemas, LogFile, LogOptions, McapLogger, RunInfo,
+    SceneGeometry, StepMessages, TOPIC_LOG, TOPIC_VIZ_HULL, TOPIC_VIZ_WAVE,
+};
+use ridecontrol::scenario::tunable::TunableSet;
+use ridecontrol::sim::{
+    ClosedLoop, Integrator, LoopHook, Measure, Observer, ObserverError, Sample, SampleDetail,
+    StepError,
+};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// The topic of the parameter record.
+pub const TOPIC_PARAMETERS: &str = "/sim/parameters";
+/// Its schema name.
+pub const PARAMETERS_SCHEMA: &str = "catamaran.Parameters";
+/// The realtime-factor parameter.
+pub const REALTIME_FACTOR: &str = "sim.realtime_factor";
+/// The largest realtime factor accepted (beyond it, use `inf`).
+const MAX_FACTOR: f64 = 1e6;
+
+/// The `--live` options of `run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LiveArgs {
+    /// Stream the run to Foxglove (WebSocket, protocol `foxglove.sdk.v1`) and take gain and
+    /// bias changes from its Parameters panel.
+    #[arg(long)]
+    pub live: bool,
+    /// Port of the live server (0 = any free port; the address is printed).
+    #[arg(long, default_value_t = 8765, requires = "live")]
+    pub port: u16,
+    /// Address the live server listens on (127.0.0.1: this machine only; 0.0.0.0 exposes it
+    /// to the network, without authentication or TLS).
+    #[arg(long, default_value = "127.0.0.1", requires = "live")]
+    pub bind: String,
+    /// Simulated seconds per wall-clock second (`inf`: as fast as possible).
+    #[arg(long, default_value = "1", value_parser = parse_factor, requires = "live")]
+    pub realtime_factor: f64,
+    /// On exit, write the scenario with the gains and biases as last set to this file.
+    #[arg(long, requires = "live")]
+    pub save_tuned: Option<PathBuf>,
+}
+
+impl Default for LiveArgs {
+    fn default() -> Self {
+        Self {
+            live: false,
+            port: 8765,
+            bind: "127.0.0.1".into(),
+            realtime_factor: 1.0,
+            save_tuned: None,
+        }
+    }
+}
+
+/// A realtime factor: a number in (0, 1e6] or `inf`.
+fn parse_factor(s: &str) -> Result<f64, String> {
+    let v: f64 = match s.trim() {
+        "inf" | "infinity" | "Inf" => f64::INFINITY,
+        t => t
+            .parse()
+            .map_err(|_| format!("`{s}`: expected a number > 0 or `inf`"))?,
+    };
+    if v.is_nan() || v <= 0.0 || (v.is_finite() && v > MAX_FACTOR) {
+        return Err(format!(
+            "`{s}`: expected a number in (0, {MAX_FACTOR:e}] or `inf`"
+        ));
+    }
+    Ok(if v > MAX_FACTOR { f64::INFINITY } else { v })
+}
+
+/// The realtime factor as a parameter value (0 = unpaced: JSON has no infinity).
+fn factor_param(f: f64) -> f64 {
+    if f.is_finite() {
+        f
+    } else {
+        0.0
+    }
+}
+
+/// What a client asked, in arrival order, for the simulation thread.
+#[derive(Debug)]
+enum Request {
+    /// A validated value of a tunable parameter.
+    Set {
+        name: String,
+        value: f64,
+        client: u32,
+    },
+    /// A new realtime factor (`inf` for 0).
+    Factor { value: f64, client: u32 },
+    /// A refused request (recorded on `/log`).
+    Refused { text: String, client: u32 },
+}
+
+/// State shared by the request handler (server threads) and the simulation thread.
+struct Shared {
+    /// The values accepted so far (what a `get` returns and the next `set` is checked
+    /// against).
+    tunables: Mutex<TunableSet>,
+    factor: Mutex<f64>,
+    tx: Mutex<mpsc::Sender<Request>>,
+    /// Set after a request was queued; the simulation drains the queue when it sees it.
+    pending: AtomicBool,
+    /// `/viz/hull` and its channel, for late subscribers.
+    hull: Mutex<Option<(Arc<RawChannel>, Vec<u8>)>>,
+    /// The last `/sim/parameters` message and its channel, for late subscribers.
+    last_params: Mutex<Option<(Arc<RawChannel>, Vec<u8>, u64)>>,
+}
+
+impl Shared {
+    fn send(&self, r: Request) {
+        if let Ok(tx) = self.tx.lock() {
+            let _ = tx.send(r);
+        }
+        self.pending.store(true, Ordering::Release);
+    }
+
+    fn current(&self, names: &[String]) -> Vec<Parameter> {
+        let t = self.tunables.lock().expect("parameter state");
+        let f = *self.factor.lock().expect("parameter state");
+        let mut all: Vec<Parameter> = t
+            .values()
+            .into_iter()
+            .map(|(n, v)| Parameter::float64(n, v))
+            .collect();
+        all.push(Parameter::float64(REALTIME_FACTOR, factor_param(f)));
+        if names.is_empty() {
+            all
+        } else {
+            all.into_iter()
+                .filter(|p| names.contains(&p.name))
+                .collect()
+        }
+    }
+}
+
+/// The parameter handler of the live server (see the module docs).
+struct Handler(Arc<Shared>);
+
+fn number(v: &Option<ParameterValue>) -> Option<f64> {
+    match v {
+        Some(ParameterValue::Float64(x)) => Some(*x),
+        Some(ParameterValue::Integer(i)) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+impl ParameterHandler for Handler {
+    fn get(
+        &self,
+        _client: AnyClient,
+        names: Vec<String>,
+        _request_id: Option<String>,
+        responder: GetParametersResponder,
+    ) {
+        responder.respond(self.0.current(&names));
+    }
+
+    fn set(
+        &self,
+        client: AnyClient,
+        parameters: Vec<Parameter>,
+        _request_id: Option<String>,
+        responder: SetParametersResponder,
+    ) {
+        let id = u32::from(client.id());
+        let mut answer = Vec::new();
+        for p in parameters {
+            let value = number(&p.value);
+            let outcome: Result<f64, String> = if p.name == REALTIME_FACTOR {
+                match value {
+                    Some(v) if v == 0.0 => Ok(f64::INFINITY),
+                    Some(v) if v.is_finite() && v > 0.0 && v <= MAX_FACTOR => Ok(v),
+                    _ => Err(format!(
+                        "expected a number in (0, {MAX_FACTOR:e}], or 0 for as fast as possible"
+                    )),
+                }
+                .inspect(|&f| {
+                    *self.0.factor.lock().expect("parameter state") = f;
+                    self.0.send(Request::Factor {
+                        value: f,
+                        client: id,
+                    });
+                })
+            } else {
+                match value {
+                    None => Err(format!(
+                        "expected a number, got {}",
+                        p.value
+                            .as_ref()
+                            .map_or("nothing".to_string(), |v| format!("{v:?}"))
+                    )),
+                    Some(v) => {
+                        let mut t = self.0.tunables.lock().expect("parameter state");
+                        match t.with(&p.name, v) {
+                            Ok(next) => {
+                                *t = next;
+                                drop(t);
+                                self.0.send(Request::Set {
+                                    name: p.name.clone(),
+                                    value: v,
+                                    client: id,
+                                });
+                                Ok(v)
+                            }
+                            Err(e) => Err(e.to_string()),
+                        }
+                    }
+                }
+            };
+            match outcome {
+                Ok(v) => answer.push(Parameter::float64(&p.name, factor_param(v))),
+                Err(reason) => {
+                    let shown = value.map_or_else(|| format!("{:?}", p.value), |v| format!("{v}"));
+                    let text = format!("`{}` = {shown} refused: {reason}", p.name);
+                    client.send_warning(text.clone());
+                    self.0.send(Request::Refused { text, client: id });
+                    // Answer with the value in force (nothing for an unknown name).
+                    answer.extend(self.0.current(std::slice::from_ref(&p.name)));
+                }
+            }
+        }
+        responder.respond(answer);
+    }
+}
+
+/// Re-sends the once-only messages to a client that subscribes after they went out.
+struct Listener(Arc<Shared>);
+
+impl ServerListener for Listener {
+    fn on_subscribe(&self, client: Client, channel: ChannelView) {
+        let sink = client.sink_id();
+        if channel.topic() == TOPIC_VIZ_HULL {
+            if let Some((ch, bytes)) = &*self.0.hull.lock().expect("hull") {
+                ch.log_with_meta_to_sink(bytes, PartialMetadata::with_log_time(0u64), sink);
+            }
+        } else if channel.topic() == TOPIC_PARAMETERS {
+            if let Some((ch, bytes, t)) = &*self.0.last_params.lock().expect("parameters") {
+                ch.log_with_meta_to_sink(bytes, PartialMetadata::with_log_time(*t), sink);
+            }
+        }
+    }
+}
+
+/// One accepted change, as the simulation thread applied it (or could not).
+#[derive(Debug)]
+pub enum Change {
+    Applied {
+        t_ns: u64,
+        name: String,
+        old: f64,
+        new: f64,
+        client: u32,
+    },
+    Factor {
+        t_ns: u64,
+        new: f64,
+        client: u32,
+    },
+    Refused {
+        t_ns: u64,
+        text: String,
+        client: u32,
+    },
+}
+
+/// The `/sim/parameters` field of a parameter name.
+fn field_of(name: &str) -> String {
+    name.replace('.', "_")
+}
+
+/// The `catamaran.Parameters` schema for these parameter names.
+pub fn parameters_schema(names: &[String]) -> serde_json::Value {
+    let mut props = serde_json::Map::new();
+    props.insert(
+        "t_s".into(),
+        serde_json::json!({"type": "number", "description": "simulated time [s]"}),
+    );
+    props.insert(
+        "changed".into(),
+        serde_json::json!({"type": "string", "description": "the parameter set at t_s (empty: the values the run started with)"}),
+    );
+    props.insert(
+        "source".into(),
+        serde_json::json!({"type": "string", "description": "`scenario`, or the live client that set it"}),
+    );
+    for n in names {
+        props.insert(
+            field_of(n),
+            serde_json::json!({"type": "number", "description": format!("`{n}`")}),
+        );
+    }
+    props.insert(
+        "realtime_factor".into(),
+        serde_json::json!({"type": "number", "description": "simulated seconds per wall second (0: as fast as possible)"}),
+    );
+    let required: Vec<String> = props.keys().cloned().collect();
+    serde_json::json!({
+        "title": PARAMETERS_SCHEMA,
+        "description": "The tunable parameters of a live run after each change (`ridecontrol run --live`)",
+        "type": "object",
+        "properties": props,
+        "required": required,
+    })
+}
+
+fn parameters_json(t_ns: u64, changed: &str, source: &str, t: &TunableSet, factor: f64) -> Vec<u8> {
+    let mut m = serde_json::Map::new();
+    m.insert("t_s".into(), serde_json::json!(t_ns as f64 * 1e-9));
+    m.insert("changed".into(), changed.into());
+    m.insert("source".into(), source.into());
+    for (n, v) in t.values() {
+        m.insert(field_of(&n), serde_json::json!(v));
+    }
+    m.insert(
+        "realtime_factor".into(),
+        serde_json::json!(factor_param(factor)),
+    );
+    serde_json::to_vec(&serde_json::Value::Object(m)).expect("finite values")
+}
+
+/// The live server of one run.
+pub struct LiveServer {
+    runtime: tokio::runtime::Runtime,
+    /// The SDK context the channels and the server belong to (they hold it weakly).
+    _ctx: Arc<Context>,
+    server: Option<foxglove::WebSocketServerHandle>,
+    shared: Arc<Shared>,
+    rx: mpsc::Receiver<Request>,
+    /// Channels by topic (the log's, then `/sim/parameters`).
+    channels: BTreeMap<&'static str, Arc<RawChannel>>,
+    factor: f64,
+}
+
+impl LiveServer {
+    /// Start the server for a run described by `info` (its topics from `options`), print its
+    /// address on stdout (flushed) and return it.
+    pub fn start(
+        args: &LiveArgs,
+        info: &RunInfo,
+        scene: &SceneGeometry,
+        options: &LogOptions,
+        tunables: TunableSet,
+    ) -> anyhow::Result<Self> {
+        let runtime = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .thread_name("live-server")
+            .enable_all()
+            .build()
+            .context("cannot start the live server's runtime")?;
+        let ctx = Context::new();
+        let mut channels = BTreeMap::new();
+        for t in topic_schemas(info, options) {
+            let ch = ctx
+                .channel_builder(t.topic)
+                .message_encoding("json")
+                .schema(Schema::new(t.schema_name, "jsonschema", t.schema))
+                .build_raw()
+                .map_err(|e| anyhow!("live channel `{}`: {e}", t.topic))?;
+            channels.insert(t.topic, ch);
+        }
+        let names: Vec<String> = tunables.params().iter().map(|p| p.name.clone()).collect();
+        let schema = serde_json::to_vec(&parameters_schema(&names)).expect("schema serialises");
+        let ch = ctx
+            .channel_builder(TOPIC_PARAMETERS)
+            .message_encoding("json")
+            .schema(Schema::new(PARAMETERS_SCHEMA, "jsonschema", schema))
+            .build_raw()
+            .map_err(|e| anyhow!("live channel `{TOPIC_PARAMETERS}`: {e}"))?;
+        channels.insert(TOPIC_PARAMETERS, ch);
+        let (tx, rx) = mpsc::channel();
+        let hull = channels
+            .get(TOPIC_VIZ_HULL)
+            .map(|ch| (ch.clone(), hull_scene_json(scene)));
+        let shared = Arc::new(Shared {
+            tunables: Mutex::new(tunables),
+            factor: Mutex::new(args.realtime_factor),
+            tx: Mutex::new(tx),
+            pending: AtomicBool::new(false),
+            hull: Mutex::new(hull),
+            last_params: Mutex::new(None),
+        });
+        let server = runtime
+            .block_on(
+                WebSocketServer::new()
+                    .name(format!("ridecontrol {}", info.scenario_name))
+                    .bind(args.bind.clone(), args.port)
+                    .context(&ctx)
+                    .capabilities([Capability::Time])
+                    .parameter_handler(Arc::new(Handler(shared.clone())))
+                    .listener(Arc::new(Listener(shared.clone())))
+                    .start(),
+            )
+            .map_err(|e| {
+                anyhow!(
+                    "cannot start the live server on {}:{}: {e}",
+                    args.bind,
+                    args.port
+                )
+            })?;
+        let address = format!("ws://{}:{}", args.bind, server.port());
+        println!("live: {address} (open it in Foxglove: Open connection > Foxglove WebSocket)");
+        let _ = std::io::stdout().flush();
+        Ok(Self {
+            runtime,
+            _ctx: ctx,
+            server: Some(server),
+            shared,
+            rx,
+            channels,
+            factor: args.realtime_factor,
+        })
+    }
+
+    fn publish(&self, topic: &str, t_ns: u64, bytes: &[u8]) {
+        if let Some(ch) = self.channels.get(topic) {
+            ch.log_with_meta(bytes, PartialMetadata::with_log_time(t_ns));
+        }
+    }
+
+    /// Stop the server (clients are closed).
+    pub fn stop(&mut self) {
+        if let Some(s) = self.server.take() {
+            s.stop().wait_blocking();
+        }
+    }
+}
+
+impl Drop for LiveServer {
+    fn drop(&mut self) {
+        self.stop();
+        // The runtime goes with it (its threads are joined without waiting for the server).
+        let _ = &self.runtime;
+    }
+}
+
+/// The closed loop with live changes applied before each step (the simulation thread
+/// drains the request queue when the handler flagged it: one atomic load per step).
+pub struct LiveHook<'a> {
+    inner: &'a mut ClosedLoop,
+    server: &'a LiveServer,
+    /// The values applied so far.
+    applied: TunableSet,
+    changes: &'a RefCell<Vec<Change>>,
+}
+
+impl<'a> LiveHook<'a> {
+    /// Live changes for `inner` (built from the sections `start` describes).
+    pub fn new(
+        inner: &'a mut ClosedLoop,
+        server: &'a LiveServer,
+        start: TunableSet,
+        changes: &'a RefCell<Vec<Change>>,
+    ) -> Self {
+        Self {
+            inner,
+            server,
+            applied: start,
+            changes,
+        }
+    }
+
+    /// The values applied so far.
+    pub fn applied(&self) -> &TunableSet {
+        &self.applied
+    }
+
+    #[cold]
+    fn drain(&mut self, t_s: f64) {
+        let t_ns = (t_s * 1e9).round().max(0.0) as u64;
+        let mut out = self.changes.borrow_mut();
+        while let Ok(r) = self.server.rx.try_recv() {
+            match r {
+                Request::Set {
+                    name,
+                    value,
+                    client,
+                } => {
+                    let old = self.applied.value(&name).unwrap_or(f64::NAN);
+                    let done = self
+                        .applied
+                        .with(&name, value)
+                        .and_then(|next| next.apply(self.inner).map(|_| next));
+                    match done {
+                        Ok(next) => {
+                            self.applied = next;
+                            out.push(Change::Applied {
+                                t_ns,
+                                name,
+                                old,
+                                new: value,
+                                client,
+                            });
+                        }
+                        Err(e) => out.push(Change::Refused {
+                            t_ns,
+                            text: format!("`{name}` = {value} could not be applied: {e}"),
+                            client,
+                        }),
+                    }
+                }
+                Request::Factor { value, client } => out.push(Change::Factor {
+                    t_ns,
+                    new: value,
+                    client,
+                }),
+                Request::Refused { text, client } => {
+                    out.push(Change::Refused { t_ns, text, client })
+                }
+            }
+        }
+    }
+}
+
+impl LoopHook for LiveHook<'_> {
+    #[inline]
+    fn forces(&mut self, t_s: f64, m: &Measure<'_>, u: &mut [f64; 2]) {
+        if self.server.shared.pending.load(Ordering::Acquire) {
+            self.server.shared.pending.store(false, Ordering::Release);
+            self.drain(t_s);
+        }
+        self.inner.forces(t_s, m, u);
+    }
+    fn fill_sample(&self, sample: &mut Sample) {
+        self.inner.fill_sample(sample)
+    }
+    fn fill_sample_motion(&self, sample: &mut Sample) {
+        self.inner.fill_sample_motion(sample)
+    }
+    fn outputs_used(&self) -> Vec<usize> {
+        self.inner.outputs_used()
+    }
+    fn prepare(
+        &mut self,
+        stepper: &mut Integrator,
+        detail: SampleDetail,
+    ) -> Result<Vec<usize>, StepError> {
+        self.inner.prepare(stepper, detail)
+    }
+}
+
+/// Wall-clock pacing of the published frames and its measured lateness.
+#[derive(Debug)]
+pub struct Pacer {
+    factor: f64,
+    anchor: Option<(Instant, f64)>,
+    /// Frames paced, their summed and largest lateness \[s\] (wall time after the wait minus
+    /// the frame's due time).
+    pub frames: u64,
+    pub late_sum_s: f64,
+    pub late_max_s: f64,
+}
+
+impl Pacer {
+    fn new(factor: f64) -> Self {
+        Self {
+            factor,
+            anchor: None,
+            frames: 0,
+            late_sum_s: 0.0,
+            late_max_s: 0.0,
+        }
+    }
+
+    fn set_factor(&mut self, f: f64) {
+        self.factor = f;
+        self.anchor = None;
+    }
+
+    /// Wait until the frame of simulated time `t_s` is due.
+    fn wait(&mut self, t_s: f64) {
+        if !self.factor.is_finite() {
+            return;
+        }
+        let now = Instant::now();
+        let (w0, t0) = *self.anchor.get_or_insert((now, t_s));
+        let due = w0 + Duration::from_secs_f64(((t_s - t0) / self.factor).max(0.0));
+        if due > now {
+            std::thread::sleep(due - now);
+        }
+        let after = Instant::now();
+        let late = after.saturating_duration_since(due).as_secs_f64();
+        if late > 0.5 {
+            // Far behind (a loaded machine): start again from here, no burst.
+            self.anchor = Some((after, t_s));
+        }
+        self.frames += 1;
+        self.late_sum_s += late;
+        self.late_max_s = self.late_max_s.max(late);
+    }
+}
+
+/// What the live observer reports at the end.
+#[derive(Debug)]
+pub struct LiveReport {
+    /// Pacing statistics.
+    pub pacer: Pacer,
+    /// Accepted changes and refusals.
+    pub changes: u64,
+    pub refusals: u64,
+}
+
+/// The observer of a live run: the log (if any), then the frame to the live server (paced),
+/// the record of parameter changes, and the stop check.
+pub struct LiveObserver<'a> {
+    log: Option<&'a mut McapLogger<LogFile>>,
+    /// The messages when there is no log.
+    own: Option<StepMessages>,
+    log_every: u64,
+    server: &'a LiveServer,
+    changes: &'a RefCell<Vec<Change>>,
+    /// The values applied so far (for the `/sim/parameters` snapshots).
+    values: TunableSet,
+    params_channel: Option<u16>,
+    params_seq: u32,
+    logged: u64,
+    pacer: Pacer,
+    accepted: u64,
+    refused: u64,
+    last_time_broadcast: Option<Instant>,
+}
+
+impl<'a> LiveObserver<'a> {
+    /// The observer; with a log, `/sim/parameters` is added to it and written at t = 0.
+    pub fn new(
+        mut log: Option<&'a mut McapLogger<LogFile>>,
+        info: &RunInfo,
+        scene: &SceneGeometry,
+        options: &LogOptions,
+        server: &'a LiveServer,
+        changes: &'a RefCell<Vec<Change>>,
+        start: TunableSet,
+    ) -> anyhow::Result<Self> {
+        let names: Vec<String> = start.params().iter().map(|p| p.name.clone()).collect();
+        let params_channel = match log.as_mut() {
+            Some(l) => {
+                l.keep_log_lines();
+                Some(
+                    l.add_topic(
+                        TOPIC_PARAMETERS,
+                        PARAMETERS_SCHEMA,
+                        &parameters_schema(&names),
+                    )
+                    .map_err(|e| anyhow!("cannot start the log: {e}"))?,
+                )
+            }
+            None => None,
+        };
+        let own = if log.is_none() {
+            info.validate()
+                .and_then(|_| scene.validate(info))
+                .map_err(|e| anyhow!("live view: {e}"))?;
+            Some(StepMessages::new(info, scene, options))
+        } else {
+            None
+        };
+        let mut o = Self {
+            log,
+            own,
+            log_every: options.log_every,
+            server,
+            changes,
+            values: start,
+            params_channel,
+            params_seq: 0,
+            logged: 0,
+            pacer: Pacer::new(server.factor),
+            accepted: 0,
+            refused: 0,
+            last_time_broadcast: None,
+        };
+        o.snapshot(0, "", "scenario")
+            .map_err(|e| anyhow!("cannot start the log: {}", e.message))?;
+        Ok(o)
+    }
+
+    /// Write the current values to `/sim/parameters` (log and live).
+    fn snapshot(&mut self, t_ns: u64, changed: &str, source: &str) -> Result<(), ObserverError> {
+        let factor = self.pacer.factor;
+        let bytes = parameters_json(t_ns, changed, source, &self.values, factor);
+        if let (Some(l), Some(ch)) = (self.log.as_mut(), self.params_channel) {
+            l.write_message(ch, self.params_seq, t_ns, &bytes)
+                .map_err(obs_err)?;
+        }
+        self.params_seq += 1;
+        self.server.publish(TOPIC_PARAMETERS, t_ns, &bytes);
+        if let Some(ch) = self.server.channels.get(TOPIC_PARAMETERS) {
+            *self.server.shared.last_params.lock().expect("parameters") =
+                Some((ch.clone(), bytes, t_ns));
+        }
+        Ok(())
+    }
+
+    /// A `/log` line (into the log, whose kept lines are forwarded; else straight out).
+    fn line(&mut self, t_ns: u64, warning: bool, text: &str) -> Result<(), ObserverError> {
+        match self.log.as_mut() {
+            Some(l) => {
+                if warning {
+                    l.warn(text).map_err(obs_err)
+                } else {
+                    l.write_log(t_ns, ridecontrol::log::LogLevel::Info, text)
+                        .map_err(obs_err)
+                }
+            }
+            None => {
+                let level = if warning { 3 } else { 2 };
+                self.server
+                    .publish(TOPIC_LOG, t_ns, &log_json(t_ns, level, text));
+                Ok(())
+            }
+        }
+    }
+
+    fn handle_changes(&mut self) -> Result<(), ObserverError> {
+        let changes: Vec<Change> = std::mem::take(&mut *self.changes.borrow_mut());
+        for c in changes {
+            match c {
+                Change::Applied {
+                    t_ns,
+                    name,
+                    old,
+                    new,
+                    client,
+                } => {
+                    self.accepted += 1;
+                    if let Ok(next) = self.values.with(&name, new) {
+                        self.values = next;
+                    }
+                    let text = format!(
+                        "live change at t = {:.3} s: `{name}` {old} -> {new} (client {client})",
+                        t_ns as f64 * 1e-9
+                    );
+                    self.line(t_ns, false, &text)?;
+                    self.snapshot(t_ns, &name, &format!("client {client}"))?;
+                    if let Some(s) = &self.server.server {
+                        s.publish_parameter_values(vec![Parameter::float64(name, new)]);
+                    }
+                }
+                Change::Factor { t_ns, new, client } => {
+                    self.accepted += 1;
+                    let old = self.pacer.factor;
+                    self.pacer.set_factor(new);
+                    let text = format!(
+                        "live change at t = {:.3} s: `{REALTIME_FACTOR}` {} -> {} (client {client})",
+                        t_ns as f64 * 1e-9,
+                        factor_param(old),
+                        factor_param(new)
+                    );
+                    self.line(t_ns, false, &text)?;
+                    self.snapshot(t_ns, REALTIME_FACTOR, &format!("client {client}"))?;
+                    if let Some(s) = &self.server.server {
+                        s.publish_parameter_values(vec![Parameter::float64(
+                            REALTIME_FACTOR,
+                            factor_param(new),
+                        )]);
+                    }
+                }
+                Change::Refused { t_ns, text, client } => {
+                    self.refused += 1;
+                    self.line(
+                        t_ns,
+                        true,
+                        &format!("live request refused (client {client}): {text}"),
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The report (pacing, counts).
+    pub fn report(self) -> LiveReport {
+        LiveReport {
+            pacer: self.pacer,
+            changes: self.accepted,
+            refusals: self.refused,
+        }
+    }
+}
+
+fn obs_err(e: ridecontrol::log::LogError) -> ObserverError {
+    ObserverError {
+        observer: "mcap".into(),
+        message: e.to_string(),
+    }
+}
+
+fn live_err(e: impl std::fmt::Display) -> ObserverError {
+    ObserverError {
+        observer: "live".into(),
+        message: e.to_string(),
+    }
+}
+
+impl Observer for LiveObserver<'_> {
+    fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
+        if let Some(l) = self.log.as_mut() {
+            l.record(s)?;
+        }
+        if !self.changes.borrow().is_empty() {
+            self.handle_changes()?;
+        }
+        let logged = match &self.log {
+            Some(l) => l.step_messages().is_some(),
+            None => s.step.is_multiple_of(self.log_every),
+        };
+        if logged {
+            let t_ns = (s.t_s * 1e9).round().max(0.0) as u64;
+            self.pacer.wait(s.t_s);
+            let srv = self.server;
+            match (&mut self.log, &mut self.own) {
+                (Some(l), _) => {
+                    if let Some(msgs) = l.step_messages() {
+                        for (topic, bytes) in msgs {
+                            srv.publish(topic, t_ns, bytes);
+                        }
+                    }
+                    for (t, line) in l.take_log_lines() {
+                        srv.publish(TOPIC_LOG, t, &line);
+                    }
+                }
+                (None, Some(m)) => {
+                    m.format(s).map_err(live_err)?;
+                    for (topic, bytes) in m.messages() {
+                        srv.publish(topic, t_ns, bytes);
+                    }
+                    if self.logged.is_multiple_of(m.wave_every()) {
+                        m.format_wave(s, t_ns);
+                        srv.publish(TOPIC_VIZ_WAVE, t_ns, m.wave_message());
+                    }
+                }
+                (None, None) => {}
+            }
+            self.logged += 1;
+            // The viewer's clock follows the simulated time (at most every 20 ms of wall time,
+            // and at every frame when paced at real time or slower).
+            let now = Instant::now();
+            if self
+                .last_time_broadcast
+                .is_none_or(|b| now.duration_since(b) >= Duration::from_millis(20))
+            {
+                if let Some(h) = &srv.server {
+                    h.broadcast_time(t_ns);
+                }
+                self.last_time_broadcast = Some(now);
+            }
+        }
+        if let Some(sig) = signals::requested() {
+            if let Some(l) = self.log.as_mut() {
+                l.mark_interrupted(&format!("{} received", sig.name()));
+            }
+            return Err(signals::stop_error(sig));
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self, failure: Option<&str>) -> Result<(), ObserverError> {
+        let r = match self.log.as_mut() {
+            Some(l) => {
+                let r = l.finish(failure);
+                for (t, line) in l.take_log_lines() {
+                    self.server.publish(TOPIC_LOG, t, &line);
+                }
+                r
+            }
+            None => {
+                let text = match failure {
+                    None => "run finished".to_string(),
+                    Some(f) => format!("run ended: {f}"),
+                };
+                self.server.publish(TOPIC_LOG, 0, &log_json(0, 2, &text));
+                Ok(())
+            }
+        };
+        r
+    }
+}
+
+/// Write the scenario file `text` (from `dir`) with the values of `tunables` in it to `path`
+/// (atomic; a relative `vessel.hull_file` made absolute when `path` is in another folder).
+pub fn save_tuned(
+    path: &std::path::Path,
+    text: &str,
+    scenario_dir: &std::path::Path,
+    tunables: &TunableSet,
+) -> anyhow::Result<()> {
+    use ridecontrol::scenario::tunable::{Field, Gain};
+    let mut v: serde_json::Value = serde_json::from_str(text).context("scenario JSON")?;
+    for p in tunables.params() {
+        let value = tunables.field_value(p.field);
+        let ptr = match p.field {
+            Field::Gain { loop_index, gain } => {
+                format!("/controller/loops/{loop_index}/{}", gain.key())
+            }
+            Field::Bias { kind } => match kind {
+                ridecontrol::actuators::ActuatorKind::Tfoil => "/actuators/tfoil/bias_deg".into(),
+                ridecontrol::actuators::ActuatorKind::Trimtab => {
+                    "/actuators/trimtab/bias_deg".into()
+                }
+            },
+        };
+        let (parent, key) = ptr.rsplit_once('/').expect("pointer has a parent");
+        let obj = v
+            .pointer_mut(parent)
+            .and_then(|o| o.as_object_mut())
+            .ok_or_else(|| anyhow!("scenario has no `{parent}`"))?;
+        // Keep the file as it was where the value did not change (defaults stay implicit).
+        let old = obj.get(key).and_then(|x| x.as_f64());
+        let default = matches!(p.field, Field::Gain { .. }) && old.is_none() && value == 0.0;
+        if old != Some(value) && !default {
+            obj.insert(key.to_string(), serde_json::json!(value));
+        }
+        let _ = Gain::Kp;
+    }
+    let out_dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let same = std::fs::canonicalize(out_dir).ok() == std::fs::canonicalize(scenario_dir).ok();
+    if !same {
+        if let Some(x) = v.pointer_mut("/vessel/hull_file") {
+            if let Some(rel) = x.as_str() {
+                if std::path::Path::new(rel).is_relative() {
+                    let base =
+                        std::fs::canonicalize(scenario_dir).unwrap_or(scenario_dir.to_path_buf());
+                    *x = serde_json::Value::String(base.join(rel).to_string_lossy().into_owned());
+                }
+            }
+        }
+    }
+    if let Some(o) = v.as_object_mut() {
+        let old = o
+            .get("notes")
+            .and_then(|n| n.as_str())
+            .unwrap_or("")
+            .to_string();
+        let note =
+            "Gains and biases as last set in a live run (`ridecontrol run --live --save-tuned`).";
+        if !old.contains(note) {
+            o.insert(
+                "notes".into(),
+                serde_json::Value::String(format!("{old} {note}").trim().to_string()),
+            );
+        }
+    }
+    super::io::write_json(path, &v)
+}

@@ -1,0 +1,405 @@
+//! `ridecontrol run --live`: a child run streams the main scenario on a free port of
+//! 127.0.0.1; a WebSocket client speaking the Foxglove SDK protocol (`foxglove.sdk.v1`) reads
+//! the advertised channels, subscribes, checks the messages against their schemas, reads and
+//! sets parameters: a gain change reaches the commanded angle from the sample it is applied
+//! at and every client hears of it, an invalid value is refused with the reason and the run
+//! goes on, a late subscriber still gets `/viz/hull`. Bounded in time; the child is killed
+//! when the test ends.
+
+use serde_json::{json, Value};
+use std::collections::{BTreeMap, HashMap};
+use std::io::{BufRead, BufReader};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+use tungstenite::client::IntoClientRequest;
+use tungstenite::{Message, WebSocket};
+
+/// The child run, killed when dropped.
+struct Run(Child);
+
+impl Drop for Run {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_ridecontrol")
+}
+
+/// Start a live run and return it with the port it printed.
+fn start(extra: &[&str]) -> (Run, u16) {
+    let mut cmd = Command::new(bin());
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "run",
+            "scenarios/wpc_sea_state5_rcs.json",
+            "--live",
+            "--port",
+            "0",
+            "--duration-s",
+            "600",
+        ])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    let mut child = cmd.spawn().expect("start ridecontrol");
+    let out = child.stdout.take().expect("stdout");
+    let run = Run(child);
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            if let Some(rest) = line.strip_prefix("live: ws://127.0.0.1:") {
+                let port: u16 = rest
+                    .split_whitespace()
+                    .next()
+                    .and_then(|p| p.parse().ok())
+                    .expect("port");
+                let _ = tx.send(port);
+            }
+        }
+    });
+    let port = rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("the run prints its address");
+    (run, port)
+}
+
+struct Ws {
+    ws: WebSocket<TcpStream>,
+    /// Advertised channels by topic: (id, schema).
+    channels: HashMap<String, (u64, Value)>,
+    /// Subscription id -> topic.
+    subs: HashMap<u32, String>,
+    /// Received messages per topic: (log time, JSON).
+    msgs: BTreeMap<String, Vec<(u64, Value)>>,
+    /// JSON ops received (parameterValues, status, ...).
+    ops: Vec<Value>,
+}
+
+impl Ws {
+    fn connect(port: u16) -> Ws {
+        let stream = TcpStream::connect(("127.0.0.1", port)).expect("connect");
+        stream
+            .set_read_timeout(Some(Duration::from_millis(50)))
+            .unwrap();
+        let mut req = format!("ws://127.0.0.1:{port}")
+            .into_client_request()
+            .unwrap();
+        req.headers_mut()
+            .insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+        let (ws, resp) = tungstenite::client(req, stream).expect("handshake");
+        assert_eq!(
+            resp.headers()
+                .get("Sec-WebSocket-Protocol")
+                .and_then(|v| v.to_str().ok()),
+            Some("foxglove.sdk.v1")
+        );
+        Ws {
+            ws,
+            channels: HashMap::new(),
+            subs: HashMap::new(),
+            msgs: BTreeMap::new(),
+            ops: Vec::new(),
+        }
+    }
+
+    fn send(&mut self, v: Value) {
+        self.ws.send(Message::text(v.to_string())).expect("send");
+    }
+
+    /// Read for up to `d` or until `done` holds.
+    fn pump_until(&mut self, d: Duration, done: impl Fn(&Ws) -> bool) -> bool {
+        let end = Instant::now() + d;
+        while Instant::now() < end {
+            if done(self) {
+                return true;
+            }
+            match self.ws.read() {
+                Ok(Message::Text(t)) => {
+                    let v: Value = serde_json::from_str(&t).expect("JSON op");
+                    if v["op"] == "advertise" {
+                        for c in v["channels"].as_array().unwrap() {
+                            let schema: Value =
+                                serde_json::from_str(c["schema"].as_str().unwrap()).unwrap();
+                            assert_eq!(c["encoding"], "json");
+                            assert_eq!(c["schemaEncoding"], "jsonschema");
+                            self.channels.insert(
+                                c["topic"].as_str().unwrap().to_string(),
+                                (c["id"].as_u64().unwrap(), schema),
+                            );
+                        }
+                    }
+                    self.ops.push(v);
+                }
+                Ok(Message::Binary(b)) => {
+                    if b[0] == 1 {
+                        let sub = u32::from_le_bytes(b[1..5].try_into().unwrap());
+                        let t = u64::from_le_bytes(b[5..13].try_into().unwrap());
+                        let v: Value = serde_json::from_slice(&b[13..]).expect("JSON message");
+                        let topic = self.subs[&sub].clone();
+                        self.msgs.entry(topic).or_default().push((t, v));
+                    }
+                }
+                Ok(_) => {}
+                Err(tungstenite::Error::Io(e))
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                    ) => {}
+                Err(e) => panic!("websocket: {e}"),
+            }
+        }
+        done(self)
+    }
+
+    fn subscribe(&mut self, id: u32, topic: &str) {
+        let ch = self.channels[topic].0;
+        self.subs.insert(id, topic.to_string());
+        self.send(json!({"op": "subscribe", "subscriptions": [{"id": id, "channelId": ch}]}));
+    }
+
+    fn count(&self, topic: &str) -> usize {
+        self.msgs.get(topic).map_or(0, Vec::len)
+    }
+
+    fn reply(&self, id: &str) -> Option<&Value> {
+        self.ops
+            .iter()
+            .find(|v| v["op"] == "parameterValues" && v["id"] == id)
+    }
+}
+
+/// Check `v` against a JSON schema of the log's kind: every required property present, and
+/// each property of its declared type (objects and arrays recursively).
+fn validate(v: &Value, schema: &Value, path: &str) {
+    let ty = schema["type"].as_str().unwrap_or("");
+    let ok = match ty {
+        "object" => v.is_object(),
+        "array" => v.is_array(),
+        "number" => v.is_number(),
+        "integer" => v.is_u64() || v.is_i64(),
+        "boolean" => v.is_boolean(),
+        "string" => v.is_string(),
+        _ => true,
+    };
+    assert!(ok, "{path}: {v} is not of type {ty}");
+    if let Some(req) = schema["required"].as_array() {
+        for r in req {
+            assert!(
+                v.get(r.as_str().unwrap()).is_some(),
+                "{path}: required `{r}` missing"
+            );
+        }
+    }
+    if let (Some(props), Some(obj)) = (schema["properties"].as_object(), v.as_object()) {
+        for (k, s) in props {
+            if let Some(x) = obj.get(k) {
+                validate(x, s, &format!("{path}.{k}"));
+            }
+        }
+    }
+    if let (Some(items), Some(arr)) = (schema.get("items"), v.as_array()) {
+        for (i, x) in arr.iter().enumerate() {
+            validate(x, items, &format!("{path}[{i}]"));
+        }
+    }
+}
+
+const GAIN: &str = "controller.loops.tfoil_pitch.kp";
+
+#[test]
+fn live_run_streams_validates_and_takes_gain_changes() {
+    let t0 = Instant::now();
+    let (_run, port) = start(&["--no-log"]);
+    let mut a = Ws::connect(port);
+    let mut b = Ws::connect(port);
+    assert!(
+        a.pump_until(Duration::from_secs(5), |w| w.channels.len() >= 11),
+        "{:?} {:?}",
+        a.channels.keys().collect::<Vec<_>>(),
+        a.ops
+    );
+    assert!(b.pump_until(Duration::from_secs(5), |w| w.channels.len() >= 11));
+    assert!(a.ops.iter().any(|v| v["op"] == "serverInfo"
+        && v["capabilities"]
+            .as_array()
+            .is_some_and(|c| c.iter().any(|x| x == "parameters"))));
+    for t in [
+        "/sim/motion",
+        "/sim/actuators",
+        "/sim/controller",
+        "/sim/wave",
+        "/sim/forces",
+        "/tf/hull",
+        "/tf/actuators",
+        "/viz/hull",
+        "/viz/wave",
+        "/log",
+        "/sim/parameters",
+    ] {
+        assert!(a.channels.contains_key(t), "`{t}` advertised");
+    }
+    a.subscribe(1, "/sim/motion");
+    a.subscribe(2, "/sim/actuators");
+    a.subscribe(3, "/sim/parameters");
+    a.subscribe(4, "/log");
+    b.send(json!({"op": "subscribeParameterUpdates", "parameterNames": [GAIN]}));
+    assert!(
+        a.pump_until(Duration::from_secs(5), |w| w.count("/sim/actuators") >= 30
+            && w.count("/sim/motion") >= 30)
+    );
+
+    // Every message validates against its advertised schema, times increase and match t_s.
+    for topic in ["/sim/motion", "/sim/actuators"] {
+        let schema = a.channels[topic].1.clone();
+        let mut last = None;
+        for (t, v) in &a.msgs[topic] {
+            validate(v, &schema, topic);
+            let ts = v["t_s"].as_f64().unwrap();
+            assert_eq!((ts * 1e9).round() as u64, *t, "{topic}: log time = t_s");
+            assert!(last.is_none_or(|l| *t > l), "{topic}: times increase");
+            last = Some(*t);
+        }
+    }
+
+    // Parameters: all listed, the gain at its scenario value.
+    a.send(json!({"op": "getParameters", "parameterNames": [], "id": "g1"}));
+    assert!(a.pump_until(Duration::from_secs(3), |w| w.reply("g1").is_some()));
+    let params = a.reply("g1").unwrap()["parameters"]
+        .as_array()
+        .unwrap()
+        .clone();
+    let value = |name: &str| {
+        params
+            .iter()
+            .find(|p| p["name"] == name)
+            .and_then(|p| p["value"].as_f64())
+    };
+    assert_eq!(value(GAIN), Some(-0.3));
+    assert_eq!(value("actuators.tfoil.bias_deg"), Some(0.0));
+    assert_eq!(value("actuators.trimtab.bias_deg"), Some(7.5));
+    assert_eq!(value("sim.realtime_factor"), Some(1.0));
+
+    // Both T-foil loops to zero gain (the heave loop's gain is 0 already; sent as an integer):
+    // from the sample the change is applied at, the foils are commanded exactly their bias.
+    let commanded = |w: &Ws| -> Vec<(f64, f64)> {
+        w.msgs["/sim/actuators"]
+            .iter()
+            .map(|(_, v)| {
+                (
+                    v["t_s"].as_f64().unwrap(),
+                    v["tfoil_port_command_deg"].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    assert!(
+        commanded(&a).iter().any(|&(_, c)| c != 0.0),
+        "the pitch-rate loop commands the foils before the change"
+    );
+    a.send(json!({"op": "setParameters", "parameters": [{"name": GAIN, "value": 0}], "id": "s1"}));
+    assert!(a.pump_until(Duration::from_secs(3), |w| w.reply("s1").is_some()));
+    assert_eq!(a.reply("s1").unwrap()["parameters"][0]["value"], json!(0.0));
+    // The change is recorded on /sim/parameters with the time it was applied at.
+    let applied_at = |w: &Ws| {
+        w.msgs.get("/sim/parameters").and_then(|m| {
+            m.iter()
+                .find(|(_, v)| v["changed"] == GAIN)
+                .map(|(_, v)| v["t_s"].as_f64().unwrap())
+        })
+    };
+    assert!(a.pump_until(Duration::from_secs(3), |w| applied_at(w).is_some()));
+    let t_change = applied_at(&a).unwrap();
+    let rec = a.msgs["/sim/parameters"]
+        .iter()
+        .find(|(_, v)| v["changed"] == GAIN)
+        .unwrap()
+        .1
+        .clone();
+    validate(&rec, &a.channels["/sim/parameters"].1, "/sim/parameters");
+    assert_eq!(rec["controller_loops_tfoil_pitch_kp"], json!(0.0));
+    assert!(a.pump_until(Duration::from_secs(3), |w| commanded(w)
+        .iter()
+        .filter(|&&(t, _)| t >= t_change)
+        .count()
+        >= 20));
+    let cmds = commanded(&a);
+    let after: Vec<f64> = cmds
+        .iter()
+        .filter(|&&(t, _)| t >= t_change)
+        .map(|p| p.1)
+        .collect();
+    assert!(
+        after.iter().all(|&c| c == 0.0),
+        "commanded 0 from t = {t_change} s on: {:?}",
+        &after[..after.len().min(5)]
+    );
+    // The other client heard of the change.
+    assert!(
+        b.pump_until(Duration::from_secs(3), |w| w.ops.iter().any(|v| v["op"]
+            == "parameterValues"
+            && v["parameters"].as_array().is_some_and(|p| p
+                .iter()
+                .any(|p| p["name"] == GAIN && p["value"] == json!(0.0)))))
+    );
+    // And /log says so.
+    assert!(
+        a.pump_until(Duration::from_secs(3), |w| w.msgs.get("/log").is_some_and(
+            |m| m.iter().any(|(_, v)| v["message"]
+                .as_str()
+                .is_some_and(|s| s.contains(GAIN) && s.contains("live change")))
+        ))
+    );
+
+    // An invalid bias (the foil's range is ±15°) and a string are refused with the reason;
+    // the answer carries the value in force and the run goes on.
+    a.send(json!({"op": "setParameters", "parameters": [
+        {"name": "actuators.tfoil.bias_deg", "value": 30.0},
+        {"name": GAIN, "value": "fast"}], "id": "s2"}));
+    assert!(
+        a.pump_until(Duration::from_secs(3), |w| w.reply("s2").is_some()
+            && w.ops.iter().filter(|v| v["op"] == "status").count() >= 2)
+    );
+    let r = a.reply("s2").unwrap()["parameters"]
+        .as_array()
+        .unwrap()
+        .clone();
+    assert!(r
+        .iter()
+        .any(|p| p["name"] == "actuators.tfoil.bias_deg" && p["value"] == json!(0.0)));
+    assert!(r
+        .iter()
+        .any(|p| p["name"] == GAIN && p["value"] == json!(0.0)));
+    let warnings: Vec<String> = a
+        .ops
+        .iter()
+        .filter(|v| v["op"] == "status")
+        .map(|v| v["message"].as_str().unwrap_or("").to_string())
+        .collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|m| m.contains("bias_deg") && m.contains("[-15, 15]")),
+        "{warnings:?}"
+    );
+    let n = a.count("/sim/motion");
+    assert!(
+        a.pump_until(Duration::from_secs(3), |w| w.count("/sim/motion") >= n + 20),
+        "the run goes on after a refused value"
+    );
+
+    // A late subscriber still gets the hull scene.
+    b.subscribe(9, "/viz/hull");
+    assert!(b.pump_until(Duration::from_secs(3), |w| w.count("/viz/hull") == 1));
+    let (_, scene) = &b.msgs["/viz/hull"][0];
+    validate(scene, &b.channels["/viz/hull"].1, "/viz/hull");
+    assert!(
+        t0.elapsed() < Duration::from_secs(40),
+        "took {:?}",
+        t0.elapsed()
+    );
+}

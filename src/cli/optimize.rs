@@ -415,6 +415,7 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     }
     let problem = problem_for(&setup, bounds, args.co_design, args.evaluator.as_deref())?;
     let ckpt = args.out_dir.join("checkpoint.json");
+    super::signals::clean_stale(&args.out_dir);
     let driver = if args.resume {
         if !ckpt.exists() {
             return Err(anyhow!("--resume: no checkpoint `{}`", ckpt.display()).into());
@@ -469,6 +470,10 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
             r.population.len(),
             r.front.len()
         ));
+        if super::signals::requested().is_some() {
+            // The checkpoint of this generation is written: stop, resume continues.
+            return ObserverAction::Stop;
+        }
         match stop_after {
             Some(n) if r.generation - start_gen >= n => ObserverAction::Stop,
             _ => ObserverAction::Continue,
@@ -486,6 +491,18 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     if result.generations < config.generations {
+        if let Some(sig) = super::signals::requested() {
+            return Err(Failure::Interrupted(
+                sig,
+                format!(
+                    "optimize stopped after generation {} of {}; checkpoint `{}`; continue with \
+                     --resume",
+                    result.generations,
+                    config.generations,
+                    ckpt.display()
+                ),
+            ));
+        }
         println!(
             "stopped after generation {} of {}; continue with --resume",
             result.generations, config.generations

@@ -79,6 +79,15 @@ pub fn run(args: TuneArgs) -> CmdResult {
         .selected
         .unwrap_or_else(|| reference_design(setup.section.controller));
     let r = tune(&p, &start, &setup.section.bounds, args.budget).map_err(Failure::runtime)?;
+    if let Some(sig) = super::signals::requested() {
+        return Err(Failure::Interrupted(
+            sig,
+            format!(
+                "tune of `{}` stopped before writing anything",
+                args.scenario.display()
+            ),
+        ));
+    }
     let names: Vec<String> = p
         .objectives()
         .iter()

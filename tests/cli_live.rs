@@ -30,8 +30,9 @@ fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_ridecontrol")
 }
 
-/// Start a live run and return it with the port it printed.
-fn start(extra: &[&str]) -> (Run, u16) {
+/// Start a live run of `duration` simulated seconds and return it with the port it
+/// printed and its further stdout lines.
+fn start(duration: &str, extra: &[&str]) -> (Run, u16, mpsc::Receiver<String>) {
     let mut cmd = Command::new(bin());
     cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
         .args([
@@ -41,7 +42,7 @@ fn start(extra: &[&str]) -> (Run, u16) {
             "--port",
             "0",
             "--duration-s",
-            "600",
+            duration,
         ])
         .args(extra)
         .stdout(Stdio::piped())
@@ -50,6 +51,7 @@ fn start(extra: &[&str]) -> (Run, u16) {
     let out = child.stdout.take().expect("stdout");
     let run = Run(child);
     let (tx, rx) = mpsc::channel();
+    let (ltx, lrx) = mpsc::channel();
     std::thread::spawn(move || {
         for line in BufReader::new(out).lines().map_while(Result::ok) {
             if let Some(rest) = line.strip_prefix("live: ws://127.0.0.1:") {
@@ -59,13 +61,15 @@ fn start(extra: &[&str]) -> (Run, u16) {
                     .and_then(|p| p.parse().ok())
                     .expect("port");
                 let _ = tx.send(port);
+            } else {
+                let _ = ltx.send(line);
             }
         }
     });
     let port = rx
         .recv_timeout(Duration::from_secs(60))
         .expect("the run prints its address");
-    (run, port)
+    (run, port, lrx)
 }
 
 struct Ws {
@@ -214,7 +218,7 @@ const GAIN: &str = "controller.loops.tfoil_pitch.kp";
 #[test]
 fn live_run_streams_validates_and_takes_gain_changes() {
     let t0 = Instant::now();
-    let (_run, port) = start(&["--no-log"]);
+    let (_run, port, _lines) = start("600", &["--no-log"]);
     let mut a = Ws::connect(port);
     let mut b = Ws::connect(port);
     assert!(
@@ -401,5 +405,112 @@ fn live_run_streams_validates_and_takes_gain_changes() {
         t0.elapsed() < Duration::from_secs(40),
         "took {:?}",
         t0.elapsed()
+    );
+}
+
+/// Every message of `topic` in an MCAP file, (log time, bytes), chunk CRCs checked.
+fn mcap_messages(path: &std::path::Path) -> BTreeMap<String, Vec<(u64, Vec<u8>)>> {
+    let buf = std::fs::read(path).unwrap();
+    let mut out: BTreeMap<String, Vec<(u64, Vec<u8>)>> = BTreeMap::new();
+    for m in
+        mcap::MessageStream::new_with_options(&buf, mcap::read::Options::ValidateChunkCrcs.into())
+            .unwrap()
+    {
+        let m = m.unwrap();
+        out.entry(m.channel.topic.clone())
+            .or_default()
+            .push((m.log_time, m.data.to_vec()));
+    }
+    out
+}
+
+#[test]
+fn live_run_without_changes_logs_the_same_run() {
+    let d = tempfile::tempdir().unwrap();
+    let (a, b) = (d.path().join("a.mcap"), d.path().join("b.mcap"));
+    let common = [
+        "run",
+        "scenarios/wpc_sea_state5_rcs.json",
+        "--duration-s",
+        "20",
+    ];
+    let o = Command::new(bin())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(common)
+        .arg("--out")
+        .arg(&a)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(bin())
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(common)
+        .args(["--live", "--port", "0", "--realtime-factor", "inf", "--out"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (ma, mb) = (mcap_messages(&a), mcap_messages(&b));
+    for topic in [
+        "/sim/motion",
+        "/sim/actuators",
+        "/sim/controller",
+        "/sim/wave",
+        "/sim/forces",
+        "/tf/hull",
+        "/tf/actuators",
+        "/viz/hull",
+        "/viz/wave",
+    ] {
+        let n = match topic {
+            "/viz/hull" => 1,
+            "/viz/wave" => 201,
+            _ => 2001,
+        };
+        assert_eq!(ma[topic].len(), n, "{topic}");
+        assert!(
+            ma[topic] == mb[topic],
+            "{topic}: the live run logged other bytes"
+        );
+    }
+    // The live run's parameter record: the starting values at t = 0.
+    let p = &mb["/sim/parameters"];
+    assert_eq!(p.len(), 1);
+    assert_eq!(p[0].0, 0);
+    let v: Value = serde_json::from_slice(&p[0].1).unwrap();
+    assert_eq!(v["source"], "scenario");
+    assert_eq!(v["controller_loops_tfoil_pitch_kp"], json!(-0.3));
+    assert!(!ma.contains_key("/sim/parameters"));
+}
+
+#[test]
+fn live_run_is_paced_at_real_time() {
+    // 1.5 s of simulated time at factor 1: the frames go out on time (loosely: a shared
+    // machine; the measured figures are in the README).
+    let (mut run, _port, lines) = start("1.5", &["--no-log"]);
+    let t0 = Instant::now();
+    let status = run.0.wait().unwrap();
+    let wall = t0.elapsed().as_secs_f64();
+    assert!(status.success());
+    let text: Vec<String> = lines.try_iter().collect();
+    let line = text
+        .iter()
+        .find(|l| l.contains("pacing at"))
+        .unwrap_or_else(|| panic!("no pacing line in {text:?}"));
+    let ms = |key: &str| -> f64 {
+        let i = line.find(key).unwrap();
+        line[..i]
+            .split_whitespace()
+            .last()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(line.contains("151 frames"), "{line}");
+    let (mean, max) = (ms(" ms on average"), ms(" ms at most"));
+    assert!(mean < 5.0 && max < 100.0, "{line}");
+    assert!(
+        wall >= 1.45,
+        "1.5 s of simulation took {wall} s of wall time"
     );
 }

@@ -218,7 +218,10 @@ const GAIN: &str = "controller.loops.tfoil_pitch.kp";
 #[test]
 fn live_run_streams_validates_and_takes_gain_changes() {
     let t0 = Instant::now();
-    let (_run, port, _lines) = start("600", &["--no-log"]);
+    let dir = tempfile::tempdir().unwrap();
+    let tuned = dir.path().join("tuned.json");
+    let tuned_arg = tuned.to_str().unwrap().to_string();
+    let (mut run, port, _lines) = start("600", &["--no-log", "--save-tuned", &tuned_arg]);
     let mut a = Ws::connect(port);
     let mut b = Ws::connect(port);
     assert!(
@@ -401,6 +404,32 @@ fn live_run_streams_validates_and_takes_gain_changes() {
     assert!(b.pump_until(Duration::from_secs(3), |w| w.count("/viz/hull") == 1));
     let (_, scene) = &b.msgs["/viz/hull"][0];
     validate(scene, &b.channels["/viz/hull"].1, "/viz/hull");
+
+    // Ctrl-C: the run stops after the step, exits 130 and writes the gains as last set.
+    let ok = Command::new("kill")
+        .args(["-INT", &run.0.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok);
+    let end = Instant::now() + Duration::from_secs(10);
+    let status = loop {
+        if let Some(s) = run.0.try_wait().unwrap() {
+            break s;
+        }
+        assert!(Instant::now() < end, "the live run did not stop on SIGINT");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(status.code(), Some(130));
+    let saved: Value = serde_json::from_str(&std::fs::read_to_string(&tuned).unwrap()).unwrap();
+    let loops = saved["controller"]["loops"].as_array().unwrap();
+    assert_eq!(loops[0]["name"], "tfoil_pitch");
+    assert_eq!(loops[0]["kp"], json!(0.0));
+    assert_eq!(loops[2]["kp"], json!(0.3), "unchanged gains stay");
+    assert!(
+        saved["actuators"]["tfoil"].get("bias_deg").is_none(),
+        "refused bias not saved"
+    );
     assert!(
         t0.elapsed() < Duration::from_secs(40),
         "took {:?}",

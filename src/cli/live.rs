@@ -17,6 +17,10 @@
 //!   An accepted one is applied by the simulation thread before the next step (so at the
 //!   controller's next sample), recorded on `/log` and `/sim/parameters`, and published to
 //!   every client.
+//! - **Frames**: every logged step while the run is paced at most at 100 frames per wall
+//!   second (dt = 0.01 s at F ≤ 1), else every n-th logged step so that at most one frame goes
+//!   out per 10 ms of wall time (at `F = inf`: one per 10 ms of wall time); the log keeps
+//!   every step. `/viz/wave` goes with the frames, its latest profile once.
 //! - **Pacing**: the sample of simulated time t goes out at wall time `w0 + (t − t0)/F`
 //!   (sleeping until then; `F = inf` never sleeps); a change of F re-anchors (w0, t0) at the
 //!   current step, and so does falling more than 0.5 s behind (a loaded machine), so a late
@@ -53,6 +57,9 @@ pub const TOPIC_PARAMETERS: &str = "/sim/parameters";
 pub const PARAMETERS_SCHEMA: &str = "catamaran.Parameters";
 /// The realtime-factor parameter.
 pub const REALTIME_FACTOR: &str = "sim.realtime_factor";
+/// Wall time between live frames at most \[s\] (100 per second: every step of a
+/// real-time run at dt = 0.01 s).
+const FRAME_S: f64 = 0.01;
 /// The largest realtime factor accepted (beyond it, use `inf`).
 const MAX_FACTOR: f64 = 1e6;
 
@@ -656,6 +663,13 @@ pub struct LiveObserver<'a> {
     accepted: u64,
     refused: u64,
     last_time_broadcast: Option<Instant>,
+    /// Time of the last sample \[ns\].
+    last_t_ns: u64,
+    /// Wall time and simulated time of the last frame sent.
+    last_frame: Option<(Instant, f64)>,
+    /// Time of the last `/viz/wave` sent, and the logged-step count then (no log).
+    last_wave_sent: Option<u64>,
+    wave_at: u64,
 }
 
 impl<'a> LiveObserver<'a> {
@@ -706,6 +720,10 @@ impl<'a> LiveObserver<'a> {
             accepted: 0,
             refused: 0,
             last_time_broadcast: None,
+            last_t_ns: 0,
+            last_frame: None,
+            last_wave_sent: None,
+            wave_at: 0,
         };
         o.snapshot(0, "", "scenario")
             .map_err(|e| anyhow!("cannot start the log: {}", e.message))?;
@@ -806,6 +824,81 @@ impl<'a> LiveObserver<'a> {
         Ok(())
     }
 
+    /// Whether the logged step at `t_s` goes out as a frame: at most one frame per
+    /// [`FRAME_S`] of wall time (of due time when paced), the first always. At dt = 0.01 s and
+    /// a factor ≤ 1 that is every step; faster runs send every n-th logged step (the log keeps
+    /// them all).
+    fn frame_due(&mut self, t_s: f64) -> bool {
+        let due = match self.last_frame {
+            None => true,
+            Some((wall, t)) => {
+                if self.pacer.factor.is_finite() {
+                    (t_s - t) / self.pacer.factor >= FRAME_S * (1.0 - 1e-6)
+                } else {
+                    wall.elapsed().as_secs_f64() >= FRAME_S
+                }
+            }
+        };
+        if due {
+            self.last_frame = Some((Instant::now(), t_s));
+        }
+        due
+    }
+
+    /// Pace and send the frame of sample `s` (a logged step).
+    fn publish_frame(&mut self, s: &Sample) -> Result<(), ObserverError> {
+        let t_ns = (s.t_s * 1e9).round().max(0.0) as u64;
+        self.pacer.wait(s.t_s);
+        let srv = self.server;
+        match (&mut self.log, &mut self.own) {
+            (Some(l), _) => {
+                if let Some(msgs) = l.step_messages() {
+                    for (topic, bytes) in msgs {
+                        if topic != TOPIC_VIZ_WAVE {
+                            srv.publish(topic, t_ns, bytes);
+                        }
+                    }
+                }
+                // The latest wave profile, once.
+                if let Some((t, bytes)) = l.last_wave_message() {
+                    if self.last_wave_sent != Some(t) {
+                        srv.publish(TOPIC_VIZ_WAVE, t, bytes);
+                        self.last_wave_sent = Some(t);
+                    }
+                }
+                for (t, line) in l.take_log_lines() {
+                    srv.publish(TOPIC_LOG, t, &line);
+                }
+            }
+            (None, Some(m)) => {
+                m.format(s).map_err(live_err)?;
+                for (topic, bytes) in m.messages() {
+                    srv.publish(topic, t_ns, bytes);
+                }
+                let since = self.logged - self.wave_at;
+                if self.last_wave_sent.is_none() || since >= m.wave_every() {
+                    m.format_wave(s, t_ns);
+                    srv.publish(TOPIC_VIZ_WAVE, t_ns, m.wave_message());
+                    self.last_wave_sent = Some(t_ns);
+                    self.wave_at = self.logged;
+                }
+            }
+            (None, None) => {}
+        }
+        // The viewer's clock follows the simulated time (at most every 20 ms of wall time).
+        let now = Instant::now();
+        if self
+            .last_time_broadcast
+            .is_none_or(|b| now.duration_since(b) >= Duration::from_millis(20))
+        {
+            if let Some(h) = &srv.server {
+                h.broadcast_time(t_ns);
+            }
+            self.last_time_broadcast = Some(now);
+        }
+        Ok(())
+    }
+
     /// The report (pacing, counts).
     pub fn report(self) -> LiveReport {
         LiveReport {
@@ -835,6 +928,7 @@ impl Observer for LiveObserver<'_> {
         if let Some(l) = self.log.as_mut() {
             l.record(s)?;
         }
+        self.last_t_ns = (s.t_s * 1e9).round().max(0.0) as u64;
         if !self.changes.borrow().is_empty() {
             self.handle_changes()?;
         }
@@ -843,47 +937,13 @@ impl Observer for LiveObserver<'_> {
             None => s.step.is_multiple_of(self.log_every),
         };
         if logged {
-            let t_ns = (s.t_s * 1e9).round().max(0.0) as u64;
-            self.pacer.wait(s.t_s);
-            let srv = self.server;
-            match (&mut self.log, &mut self.own) {
-                (Some(l), _) => {
-                    if let Some(msgs) = l.step_messages() {
-                        for (topic, bytes) in msgs {
-                            srv.publish(topic, t_ns, bytes);
-                        }
-                    }
-                    for (t, line) in l.take_log_lines() {
-                        srv.publish(TOPIC_LOG, t, &line);
-                    }
-                }
-                (None, Some(m)) => {
-                    m.format(s).map_err(live_err)?;
-                    for (topic, bytes) in m.messages() {
-                        srv.publish(topic, t_ns, bytes);
-                    }
-                    if self.logged.is_multiple_of(m.wave_every()) {
-                        m.format_wave(s, t_ns);
-                        srv.publish(TOPIC_VIZ_WAVE, t_ns, m.wave_message());
-                    }
-                }
-                (None, None) => {}
-            }
             self.logged += 1;
-            // The viewer's clock follows the simulated time (at most every 20 ms of wall time,
-            // and at every frame when paced at real time or slower).
-            let now = Instant::now();
-            if self
-                .last_time_broadcast
-                .is_none_or(|b| now.duration_since(b) >= Duration::from_millis(20))
-            {
-                if let Some(h) = &srv.server {
-                    h.broadcast_time(t_ns);
-                }
-                self.last_time_broadcast = Some(now);
+            if self.frame_due(s.t_s) {
+                self.publish_frame(s)?;
             }
         }
-        if let Some(sig) = signals::requested() {
+        if signals::flag().load(Ordering::Relaxed) {
+            let sig = signals::requested().unwrap_or(signals::StopSignal::Int);
             if let Some(l) = self.log.as_mut() {
                 l.mark_interrupted(&format!("{} received", sig.name()));
             }
@@ -902,11 +962,12 @@ impl Observer for LiveObserver<'_> {
                 r
             }
             None => {
+                let t = self.last_t_ns;
                 let text = match failure {
-                    None => "run finished".to_string(),
-                    Some(f) => format!("run ended: {f}"),
+                    None => format!("run finished at t = {:.3} s", t as f64 * 1e-9),
+                    Some(f) => format!("run ended at t = {:.3} s: {f}", t as f64 * 1e-9),
                 };
-                self.server.publish(TOPIC_LOG, 0, &log_json(0, 2, &text));
+                self.server.publish(TOPIC_LOG, t, &log_json(t, 2, &text));
                 Ok(())
             }
         };
@@ -914,18 +975,23 @@ impl Observer for LiveObserver<'_> {
     }
 }
 
-/// Write the scenario file `text` (from `dir`) with the values of `tunables` in it to `path`
-/// (atomic; a relative `vessel.hull_file` made absolute when `path` is in another folder).
+/// Write the scenario file `text` (from `scenario_dir`) with the values of `tuned` that
+/// differ from `start` put in, to `path` (atomic; a relative `vessel.hull_file` made absolute
+/// when `path` is in another folder; a note appended to `notes`).
 pub fn save_tuned(
     path: &std::path::Path,
     text: &str,
     scenario_dir: &std::path::Path,
-    tunables: &TunableSet,
+    start: &TunableSet,
+    tuned: &TunableSet,
 ) -> anyhow::Result<()> {
-    use ridecontrol::scenario::tunable::{Field, Gain};
+    use ridecontrol::scenario::tunable::Field;
     let mut v: serde_json::Value = serde_json::from_str(text).context("scenario JSON")?;
-    for p in tunables.params() {
-        let value = tunables.field_value(p.field);
+    for p in tuned.params() {
+        let value = tuned.field_value(p.field);
+        if start.field_value(p.field).to_bits() == value.to_bits() {
+            continue;
+        }
         let ptr = match p.field {
             Field::Gain { loop_index, gain } => {
                 format!("/controller/loops/{loop_index}/{}", gain.key())
@@ -942,13 +1008,7 @@ pub fn save_tuned(
             .pointer_mut(parent)
             .and_then(|o| o.as_object_mut())
             .ok_or_else(|| anyhow!("scenario has no `{parent}`"))?;
-        // Keep the file as it was where the value did not change (defaults stay implicit).
-        let old = obj.get(key).and_then(|x| x.as_f64());
-        let default = matches!(p.field, Field::Gain { .. }) && old.is_none() && value == 0.0;
-        if old != Some(value) && !default {
-            obj.insert(key.to_string(), serde_json::json!(value));
-        }
-        let _ = Gain::Kp;
+        obj.insert(key.to_string(), serde_json::json!(value));
     }
     let out_dir = path
         .parent()
@@ -982,4 +1042,59 @@ pub fn save_tuned(
         }
     }
     super::io::write_json(path, &v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameters_schema_passes_the_viewer_rules_and_describes_its_messages() {
+        let names = vec![
+            "controller.loops.tfoil_pitch.kp".to_string(),
+            "actuators.trimtab.bias_deg".to_string(),
+        ];
+        let schema = parameters_schema(&names);
+        let v = ridecontrol::log::schema::viewer_rule_violations(&schema);
+        assert!(v.is_empty(), "{v:?}");
+        let c: ridecontrol::control::ControllerConfig = serde_json::from_str(
+            r#"{"type": "pid", "loops": [{"name": "tfoil_pitch", "actuators": ["tfoil"], "signal": "pitch_rate", "kp": -0.3}]}"#,
+        )
+        .unwrap();
+        let a = serde_json::from_str(
+            r#"{"demihulls": 1, "tfoil": {"lt_m": 1.0, "area_per_foil_m2": 0.02, "aspect_ratio": 3.0},
+                "trimtab": {"x_m": -1.7, "area_per_foil_m2": 0.02, "aspect_ratio": 4.0}}"#,
+        )
+        .unwrap();
+        let t = TunableSet::new(Some(&a), &c).unwrap();
+        let names: Vec<String> = t.params().iter().map(|p| p.name.clone()).collect();
+        let schema = parameters_schema(&names);
+        let msg: serde_json::Value = serde_json::from_slice(&parameters_json(
+            10_000_000,
+            "",
+            "scenario",
+            &t,
+            f64::INFINITY,
+        ))
+        .unwrap();
+        for k in schema["required"].as_array().unwrap() {
+            assert!(msg.get(k.as_str().unwrap()).is_some(), "{k} missing");
+        }
+        assert_eq!(msg["t_s"], serde_json::json!(0.01));
+        assert_eq!(msg["realtime_factor"], serde_json::json!(0.0));
+        assert_eq!(
+            msg["controller_loops_tfoil_pitch_kp"],
+            serde_json::json!(-0.3)
+        );
+    }
+
+    #[test]
+    fn realtime_factors() {
+        assert_eq!(parse_factor("inf"), Ok(f64::INFINITY));
+        assert_eq!(parse_factor("2.5"), Ok(2.5));
+        assert!(parse_factor("0").is_err());
+        assert!(parse_factor("-1").is_err());
+        assert!(parse_factor("nan").is_err());
+        assert!(parse_factor("1e9").is_err());
+    }
 }

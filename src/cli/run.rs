@@ -365,6 +365,7 @@ pub fn run(args: RunArgs) -> CmdResult {
     let t0 = Instant::now();
     let mut live_report = None;
     let mut tuned = None;
+    let start_values = tunables.clone();
     // The observers as concrete types (each `record` inlined into the loop): metrics,
     // the log if any, progress, in that order.
     let result = match (server.as_ref(), tunables) {
@@ -416,9 +417,9 @@ pub fn run(args: RunArgs) -> CmdResult {
     if let Some(r) = &live_report {
         print_live_report(r, args.live.realtime_factor);
     }
-    if let (Some(p), Some(t)) = (&args.live.save_tuned, &tuned) {
+    if let (Some(p), Some(t), Some(s0)) = (&args.live.save_tuned, &tuned, &start_values) {
         let dir = path.parent().unwrap_or(Path::new("."));
-        super::live::save_tuned(p, &text, dir, t).map_err(Failure::runtime)?;
+        super::live::save_tuned(p, &text, dir, s0, t).map_err(Failure::runtime)?;
         println!("  tuned scenario: {}", p.display());
     }
     let summary = metrics.summary();

@@ -96,6 +96,8 @@ pub struct McapLogger<W: LogSink> {
     /// `/viz/wave` message.
     step_logged: bool,
     wave_logged: bool,
+    /// Time of the last `/viz/wave` message \[ns\].
+    last_wave_ns: Option<u64>,
     /// Set by [`McapLogger::mark_interrupted`]: why the run stopped early.
     interrupted: Option<String>,
     /// `/log` messages written since the last [`McapLogger::take_log_lines`], when kept.
@@ -278,6 +280,7 @@ impl<W: LogSink> McapLogger<W> {
             log_every: options.log_every,
             step_logged: false,
             wave_logged: false,
+            last_wave_ns: None,
             interrupted: None,
             kept_lines: None,
             last_step: None,
@@ -313,6 +316,11 @@ impl<W: LogSink> McapLogger<W> {
                 .then(|| (TOPIC_VIZ_WAVE, self.msgs.wave_message()));
             self.msgs.messages().chain(wave)
         })
+    }
+
+    /// The last `/viz/wave` message written (its time \[ns\] and text), if any.
+    pub fn last_wave_message(&self) -> Option<(u64, &[u8])> {
+        self.last_wave_ns.map(|t| (t, self.msgs.wave_message()))
     }
 
     /// Add a topic with a JSON schema (`jsonschema`, messages `json`) to the log, e.g. a
@@ -587,6 +595,7 @@ impl<W: LogSink> McapLogger<W> {
                 .map_err(mcap_err("/viz/wave"))?;
             self.viz_seq += 1;
             self.wave_logged = true;
+            self.last_wave_ns = Some(t_ns);
         }
         self.logged_steps += 1;
         self.step_logged = true;

@@ -109,9 +109,8 @@ fn check_interrupted_log(path: &Path, signal: &str) -> f64 {
     let t: f64 = meta["interrupted_at_t_s"].parse().unwrap();
     let last = msgs
         .iter()
-        .filter(|m| m.channel.topic == "/log")
+        .rfind(|m| m.channel.topic == "/log")
         .map(log_common::json)
-        .last()
         .unwrap();
     let line = last["message"].as_str().unwrap();
     assert!(

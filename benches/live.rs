@@ -9,7 +9,11 @@
 //!   `foxglove.sdk.v1`) subscribed to every topic and reading every message until the run
 //!   ends.
 //!
-//! `cargo bench --bench live`. The live view should add at most 30 % to `logged`.
+//! - `interleaved_logged_then_live_one_client`: both back to back in each iteration (the
+//!   load of a shared machine changes between the groups above); the ratio goes to stderr.
+//!
+//! `cargo bench --bench live` (`-- interleaved` for the last one only). The live view should
+//! add at most 30 % to `logged`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::io::{BufRead, BufReader};
@@ -117,6 +121,25 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The same comparison interleaved (a shared machine's load changes between groups):
+    // each iteration runs `logged` and `live_inf_one_client` back to back; the ratio of the
+    // summed times goes to stderr.
+    g.bench_function("interleaved_logged_then_live_one_client", |b| {
+        b.iter_custom(|iters| {
+            let (mut plain, mut live) = (Duration::ZERO, Duration::ZERO);
+            for _ in 0..iters {
+                plain += one(&out, false, false).0;
+                live += one(&out, true, true).0;
+            }
+            eprintln!(
+                "  interleaved over {iters} pair(s): logged {:.3} s, live with a client {:.3} s per run: +{:.1} %",
+                plain.as_secs_f64() / iters as f64,
+                live.as_secs_f64() / iters as f64,
+                100.0 * (live.as_secs_f64() / plain.as_secs_f64() - 1.0)
+            );
+            plain + live
+        })
+    });
     g.finish();
 }
 

@@ -415,7 +415,13 @@ pub fn run(args: RunArgs) -> CmdResult {
         s.stop();
     }
     if let Some(r) = &live_report {
-        print_live_report(r, args.live.realtime_factor);
+        let line = live_report_line(r, args.live.realtime_factor);
+        if args.json {
+            // stdout carries the one JSON object.
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
     }
     if let (Some(p), Some(t), Some(s0)) = (&args.live.save_tuned, &tuned, &start_values) {
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -516,23 +522,23 @@ pub fn run(args: RunArgs) -> CmdResult {
     Ok(())
 }
 
-fn print_live_report(r: &super::live::LiveReport, factor: f64) {
+fn live_report_line(r: &super::live::LiveReport, factor: f64) -> String {
     let p = &r.pacer;
     if p.frames > 0 {
-        println!(
-            "  live: {} change(s) applied, {} refused; pacing at {factor}x real time: {} frames, \
-             late by {:.3} ms on average, {:.3} ms at most",
+        format!(
+            "  live: {} change(s) applied, {} refused; pacing at {factor}x real time (at the \
+             start): {} frames, late by {:.3} ms on average, {:.3} ms at most",
             r.changes,
             r.refusals,
             p.frames,
             1e3 * p.late_sum_s / p.frames as f64,
             1e3 * p.late_max_s
-        );
+        )
     } else {
-        println!(
+        format!(
             "  live: {} change(s) applied, {} refused; unpaced",
             r.changes, r.refusals
-        );
+        )
     }
 }
 

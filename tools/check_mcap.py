@@ -2,7 +2,7 @@
 """Independent check of a ridecontrol MCAP log with Foxglove's Python `mcap` reader and the
 `jsonschema` validator (the checks of shared/reference/mcap.md section 6).
 
-Usage: check_mcap.py LOG.mcap [--expect-status ok|failed|any] [--validate-every N]
+Usage: check_mcap.py LOG.mcap [--expect-status ok|failed|interrupted|any] [--validate-every N]
 
 Checks: the file opens with CRC validation and ends with the magic; header profile "" and a
 ridecontrol library string; summary with statistics, chunk and metadata indexes; every channel
@@ -29,6 +29,13 @@ SCENARIO_KEYS = [
     "controller", "crate_version", "git_commit",
 ]
 PER_STEP_PREFIXES = ("/sim/", "/tf/")
+# Topics under those prefixes that are not per step: the record of live parameter changes
+# (`run --live`: one message at t = 0 and one per change).
+EVENT_TOPICS = ("/sim/parameters",)
+
+
+def per_step(topic):
+    return topic.startswith(PER_STEP_PREFIXES) and topic not in EVENT_TOPICS
 
 
 class Checks:
@@ -101,7 +108,7 @@ def stamp_ns(ts):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("log")
-    ap.add_argument("--expect-status", choices=["ok", "failed", "any"], default="any")
+    ap.add_argument("--expect-status", choices=["ok", "failed", "interrupted", "any"], default="any")
     ap.add_argument("--validate-every", type=int, default=1,
                     help="validate every N-th message of each channel against its schema")
     args = ap.parse_args()
@@ -135,7 +142,8 @@ def main():
         if not c.check(run is not None, "summary metadata present"):
             return report(c)
         status = run.get("status")
-        c.check(status in ("ok", "failed"), f"summary status ok/failed (got {status!r})")
+        c.check(status in ("ok", "failed", "interrupted"),
+                f"summary status ok/failed/interrupted (got {status!r})")
         if args.expect_status != "any":
             c.check(status == args.expect_status,
                     f"status {status!r}, expected {args.expect_status!r} "
@@ -201,7 +209,7 @@ def main():
             if isinstance(value, dict) and "timestamp" in value:
                 if stamp_ns(value["timestamp"]) != msg.log_time:
                     p.append(f"message {n}: timestamp != log_time")
-            if t.startswith(PER_STEP_PREFIXES):
+            if per_step(t):
                 if msg.sequence != n * log_every:
                     p.append(f"message {n}: sequence {msg.sequence} != step {n * log_every}")
             if t.startswith("/sim/"):
@@ -240,7 +248,7 @@ def main():
 
         by_topic = {ch.topic: counts[cid] for cid, ch in summary.channels.items()}
         for t in sorted(topics):
-            if t.startswith(PER_STEP_PREFIXES):
+            if per_step(t):
                 c.check(by_topic[t] == logged,
                         f"{t}: {by_topic[t]} messages, expected {logged} logged steps")
         c.check(by_topic.get("/viz/hull") == 1, "/viz/hull: one scene message")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Independent check of MCAP logs with Foxglove's Python reader: creates tools/.venv (once),
 # installs tools/requirements.txt, and runs tools/check_mcap.py on each file given.
-# Usage: tools/check_mcap.sh [--expect-status ok|failed|any] LOG.mcap [LOG2.mcap ...]
+# Usage: tools/check_mcap.sh [--expect-status ok|failed|interrupted|any] LOG.mcap [LOG2.mcap ...]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 venv="$here/.venv"
@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
     esac
 done
 if [ ${#files[@]} -eq 0 ]; then
-    echo "usage: $0 [--expect-status ok|failed|any] LOG.mcap [...]" >&2
+    echo "usage: $0 [--expect-status ok|failed|interrupted|any] LOG.mcap [...]" >&2
     exit 2
 fi
 status=0

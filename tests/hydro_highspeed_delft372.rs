@@ -159,7 +159,7 @@ fn strip(froude: f64, interaction: bool) -> Results {
     let s = Scenario::new(&f, Some(&hull_file())).unwrap();
     let db_at = |lams: &[f64]| {
         let om: Vec<f64> = lams.iter().map(|&r| omega_of(r)).collect();
-        build_database_at(&s, &FrankSections::default(), &om).unwrap()
+        build_database_at(&s.hydro_input(), &FrankSections::default(), &om).unwrap()
     };
     let lam_m: Vec<f64> = measured_raos(froude).iter().map(|m| m.0).collect();
     let coefs = |mode: &str| -> Vec<Coefficients> {
@@ -175,7 +175,7 @@ fn strip(froude: f64, interaction: bool) -> Results {
                 .unwrap()
             })
             .collect();
-        let db = build_database_at(&s, &FrankSections::default(), &om).unwrap();
+        let db = build_database_at(&s.hydro_input(), &FrankSections::default(), &om).unwrap();
         (0..om.len())
             .map(|j| Coefficients {
                 a33: db.a33[j],

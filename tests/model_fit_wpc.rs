@@ -471,7 +471,7 @@ fn wpc_auto_database(speed_mps: f64) -> HydroDatabase {
         r#""auto""#,
         r#","frequencies":48,"omega_max_rad_s":14.0"#,
     );
-    build_database(&sc, &FrankSections::default()).unwrap()
+    build_database(&sc.hydro_input(), &FrankSections::default()).unwrap()
 }
 
 fn print_at_speed(rep: &FitReport) {

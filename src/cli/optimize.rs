@@ -143,6 +143,7 @@ pub(super) fn log_run(
         force: true,
         log_every: None,
         json: false,
+        live: Default::default(),
     })?;
     Ok(true)
 }
@@ -279,6 +280,7 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     }
     let problem = problem_for(&setup, bounds, args.co_design, args.evaluator.as_deref())?;
     let ckpt = args.out_dir.join("checkpoint.json");
+    super::signals::clean_stale(&args.out_dir);
     let driver = if args.resume {
         if !ckpt.exists() {
             return Err(anyhow!("--resume: no checkpoint `{}`", ckpt.display()).into());
@@ -333,6 +335,10 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
             r.population.len(),
             r.front.len()
         ));
+        if super::signals::requested().is_some() {
+            // The checkpoint of this generation is written: stop, resume continues.
+            return ObserverAction::Stop;
+        }
         match stop_after {
             Some(n) if r.generation - start_gen >= n => ObserverAction::Stop,
             _ => ObserverAction::Continue,
@@ -350,6 +356,18 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     if result.generations < config.generations {
+        if let Some(sig) = super::signals::requested() {
+            return Err(Failure::Interrupted(
+                sig,
+                format!(
+                    "optimize stopped after generation {} of {}; checkpoint `{}`; continue with \
+                     --resume",
+                    result.generations,
+                    config.generations,
+                    ckpt.display()
+                ),
+            ));
+        }
         println!(
             "stopped after generation {} of {}; continue with --resume",
             result.generations, config.generations

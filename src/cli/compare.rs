@@ -74,7 +74,8 @@ pub fn run(args: CompareArgs) -> CmdResult {
         }
     }
     let setup = load(&args.scenario)?;
-    let p = problem(&setup, setup.section.bounds, false)?;
+    let bounds = setup.bounds().map_err(super::optimize::setup_failure)?;
+    let p = problem(&setup, bounds, false)?;
     let bow = setup.db.x_transom_m + setup.db.length_m;
     for (l, _, _) in &designs {
         if *l > bow {
@@ -86,7 +87,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
     }
     let gains = setup.section.controller;
     let tuned = |d: Design| -> Result<Design, Failure> {
-        Ok(tune(&p, &d, &setup.section.bounds, args.budget)
+        Ok(tune(&p, &d, &bounds, args.budget)
             .map_err(Failure::runtime)?
             .after)
     };

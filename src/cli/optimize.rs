@@ -17,14 +17,17 @@ use super::io::{write_atomic, write_json};
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
-use ridecontrol::design::report::{closest_to_utopia, design_space_svg, pareto_set, pareto_svg};
-use ridecontrol::design::setup::{DesignSetup, SetupError};
+use ridecontrol::design::report::{
+    closest_to_utopia, design_space_svg, parallel_coordinates_svg, pareto_set, pareto_svg,
+};
+use ridecontrol::design::setup::{DesignOptions, DesignSetup, SetupError};
+use ridecontrol::design::MotionEvaluator;
 use ridecontrol::design::{
-    AnyEvaluator, Design, DesignBounds, EvaluatorChoice, FrequencyDomainEvaluator,
-    RideControlProblem,
+    AnyEvaluator, Design, DesignBounds, EvaluatorChoice, FrequencyDomainEvaluator, Response,
+    RideControlProblem, GAIN_NAMES,
 };
 use ridecontrol::hydro::HydroDatabase;
-use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction, Problem, Record};
+use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction, Record};
 use ridecontrol::scenario::ScenarioFile;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -80,12 +83,12 @@ pub(super) fn problem(
     Ok(p)
 }
 
-/// The design problem with the `--evaluator` choice (`time-domain`, `frequency-domain`; default:
-/// time-domain when the design sea is irregular and the scenario has its run sections).
+/// The design problem of `opts` with the `--evaluator` choice (`time-domain`,
+/// `frequency-domain`; default: time-domain when the design sea is irregular and the scenario
+/// has its run sections): [`DesignSetup::design_problem`].
 pub(super) fn problem_for(
     setup: &Setup,
-    bounds: DesignBounds,
-    co_design: bool,
+    opts: &DesignOptions,
     choice: Option<&str>,
 ) -> Result<RideControlProblem<AnyEvaluator>, Failure> {
     let choice = match choice {
@@ -99,7 +102,10 @@ pub(super) fn problem_for(
         }
     };
     setup
-        .problem(bounds, co_design, choice)
+        .design_problem(&DesignOptions {
+            evaluator: choice,
+            ..opts.clone()
+        })
         .map_err(setup_failure)
 }
 
@@ -173,9 +179,16 @@ pub struct OptimizeArgs {
     /// The paper's binary coding and penalty fitness.
     #[arg(long)]
     pub binary: bool,
-    /// Optimise the four rate gains together with the layout.
-    #[arg(long)]
+    /// Optimise the four rate gains together with the layout (default: `design.co_design`).
+    #[arg(long, conflicts_with = "fixed_gains")]
     pub co_design: bool,
+    /// Fly every design with the scenario's `design.controller` gains (no co-design).
+    #[arg(long)]
+    pub fixed_gains: bool,
+    /// Objectives as a comma-separated list (overrides `design.objectives`), e.g.
+    /// `heave,pitch` for the paper's objectives without the appendage drag.
+    #[arg(long, value_name = "NAMES")]
+    pub objectives: Option<String>,
     /// Design evaluator [default: time-domain for an irregular design sea when the scenario
     /// has run sections, else frequency-domain].
     #[arg(long, value_parser = ["time-domain", "frequency-domain"])]
@@ -213,12 +226,15 @@ struct ParetoPoint {
     f: Vec<f64>,
     g: Vec<f64>,
     archive_index: usize,
+    /// The design's response (saturation time, angle peaks, drag, all motions).
+    response: Response,
 }
 
 #[derive(Serialize)]
 struct ParetoFile {
     scenario: String,
     evaluator: &'static str,
+    scale: &'static str,
     seed: u64,
     pop: usize,
     generations: usize,
@@ -267,7 +283,7 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         return Err(anyhow!("`--threads` = 0: expected ≥ 1").into());
     }
     let setup = load(&args.scenario)?;
-    let mut bounds = setup.section.bounds;
+    let mut bounds = setup.bounds().map_err(setup_failure)?;
     if let Some(s) = &args.lt_m {
         bounds.l_t_m = pair("--lt-m", s)?;
     }
@@ -277,7 +293,29 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     if let Some(s) = &args.af_m2 {
         bounds.af_m2 = pair("--af-m2", s)?;
     }
-    let problem = problem_for(&setup, bounds, args.co_design, args.evaluator.as_deref())?;
+    let co_design = if args.co_design {
+        true
+    } else if args.fixed_gains {
+        false
+    } else {
+        setup.section.co_design
+    };
+    let objectives = args.objectives.as_ref().map(|s| {
+        s.split(',')
+            .map(|t| t.trim().to_string())
+            .filter(|t| !t.is_empty())
+            .collect::<Vec<_>>()
+    });
+    let problem = problem_for(
+        &setup,
+        &DesignOptions {
+            bounds: Some(bounds),
+            co_design: Some(co_design),
+            evaluator: None,
+            objectives,
+        },
+        args.evaluator.as_deref(),
+    )?;
     let ckpt = args.out_dir.join("checkpoint.json");
     let driver = if args.resume {
         if !ckpt.exists() {
@@ -364,12 +402,43 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         .iter()
         .map(|o| o.name().to_string())
         .collect();
+    let irregular = problem.evaluator().is_irregular();
+    let labels: Vec<String> = problem
+        .objectives()
+        .iter()
+        .map(|o| o.label(irregular).to_string())
+        .collect();
+    let scale_note = "model scale (the scenario's own)";
     let cons = problem.constraint_names();
     let front_f: Vec<Vec<f64>> = idx.iter().map(|&i| result.archive[i].f.clone()).collect();
     let pick = closest_to_utopia(&front_f);
+    // The Pareto designs re-evaluated (deterministic: the same bits) for their responses.
+    let front_designs: Vec<Design> = idx
+        .iter()
+        .map(|&i| problem.design(&result.archive[i].x))
+        .collect();
+    let front_resp: Vec<Response> = {
+        use rayon::prelude::*;
+        let eval = || {
+            front_designs
+                .par_iter()
+                .map(|d| problem.evaluate_design(d).map(|(r, _)| r))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        match args.threads {
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(Failure::runtime)?
+                .install(eval),
+            None => eval(),
+        }
+        .map_err(Failure::runtime)?
+    };
     let file = ParetoFile {
         scenario: setup.name().to_string(),
         evaluator: problem.evaluator().choice().name(),
+        scale: scale_note,
         seed: config.seed,
         pop: config.pop_size,
         generations: result.generations,
@@ -382,20 +451,30 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
             "closest to the utopia point, objectives normalised to [0,1] over the Pareto set",
         points: idx
             .iter()
-            .map(|&i| ParetoPoint {
+            .zip(&front_resp)
+            .map(|(&i, r)| ParetoPoint {
                 x: result.archive[i].x.clone(),
                 f: result.archive[i].f.clone(),
                 g: result.archive[i].g.clone(),
                 archive_index: i,
+                response: *r,
             })
             .collect(),
     };
     let d = &args.out_dir;
     write_json(&d.join("pareto.json"), &file).map_err(Failure::runtime)?;
-    let rows: Vec<(&Record, usize)> = idx.iter().map(|&i| (&result.archive[i], i)).collect();
     write_atomic(
         &d.join("pareto.csv"),
-        csv_rows((&vars, &objs, &cons), &rows).as_bytes(),
+        pareto_csv(
+            &vars,
+            &objs,
+            &cons,
+            &idx,
+            &result.archive,
+            &front_designs,
+            &front_resp,
+        )
+        .as_bytes(),
     )
     .map_err(Failure::runtime)?;
     let all: Vec<(&Record, usize)> = result
@@ -409,6 +488,11 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         csv_rows((&vars, &objs, &cons), &all).as_bytes(),
     )
     .map_err(Failure::runtime)?;
+    let sea = if irregular {
+        "irregular sea, RMS values"
+    } else {
+        "regular waves, RAOs"
+    };
     if objs.len() >= 2 {
         let feas: Vec<&Record> = result
             .archive
@@ -418,8 +502,14 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         let cloud: Vec<(f64, f64)> = feas.iter().map(|r| (r.f[0], r.f[1])).collect();
         let fr: Vec<(f64, f64)> = front_f.iter().map(|f| (f[0], f[1])).collect();
         let p = pick.map(|k| fr[k]);
-        let svg = pareto_svg((&objs[0], &objs[1]), &cloud, &fr, p)
-            .map_err(|e| Failure::runtime(anyhow!(e)))?;
+        let svg = pareto_svg(
+            &format!("Objective space ({sea}, {scale_note})"),
+            (&labels[0], &labels[1]),
+            &cloud,
+            &fr,
+            p,
+        )
+        .map_err(|e| Failure::runtime(anyhow!(e)))?;
         write_atomic(&d.join("pareto.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
         let c3: Vec<[f64; 3]> = feas.iter().map(|r| [r.x[0], r.x[1], r.x[2]]).collect();
         let f3: Vec<[f64; 3]> = idx
@@ -432,6 +522,34 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         let svg = design_space_svg(&c3, &f3, pick.map(|k| f3[k]))
             .map_err(|e| Failure::runtime(anyhow!(e)))?;
         write_atomic(&d.join("design_space.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
+    }
+    if !idx.is_empty() {
+        let mut axes: Vec<String> = vec!["l_T [m]".into(), "A_T [m²]".into(), "A_F [m²]".into()];
+        axes.extend(GAIN_LABELS.iter().map(|s| s.to_string()));
+        axes.extend(labels.iter().cloned());
+        axes.push("T-foil saturation [% time]".into());
+        axes.push("tab saturation [% time]".into());
+        let rows: Vec<Vec<f64>> = front_designs
+            .iter()
+            .zip(&front_f)
+            .zip(&front_resp)
+            .map(|((dz, f), r)| {
+                let mut v = vec![dz.l_t_m, dz.at_m2, dz.af_m2];
+                v.extend(dz.gains.tunable());
+                v.extend(f.iter().copied());
+                v.push(100.0 * r.tfoil_saturation_fraction);
+                v.push(100.0 * r.tab_saturation_fraction);
+                v
+            })
+            .collect();
+        let svg = parallel_coordinates_svg(
+            &format!("Pareto set: design, gains, objectives ({sea}, {scale_note})"),
+            &axes,
+            &rows,
+            pick,
+        )
+        .map_err(|e| Failure::runtime(anyhow!(e)))?;
+        write_atomic(&d.join("parallel.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
     }
     println!(
         "optimize {}: {} generations x {} = {} evaluations ({} cached), Pareto set {} points, {:.2} s ({:.0} designs/s)",
@@ -451,6 +569,13 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         })
         .collect();
     println!("  Pareto ranges: {}", ranges.join(", "));
+    let b = binding_counts(&result.archive, &idx, cons.len());
+    println!(
+        "  angle constraints (commanded beyond the limits > {:.2} % of the time): {} of {} designs of the search rejected by them (T-foil {}, tab {}); {} designs saturate within the tolerance; on the Pareto set {} of {} saturate (T-foil {}, tab {}), {} at the tolerance (g > -0.2)",
+        100.0 * problem.evaluator().limits().saturation_tolerance,
+        b.rejected, result.archive.len(), b.rejected_tfoil, b.rejected_tab, b.saturating_feasible,
+        b.front_saturating, idx.len(), b.front_tfoil, b.front_tab, b.front_binding
+    );
     if let Some(k) = pick {
         let rec = &result.archive[idx[k]];
         let design = problem.design(&rec.x);
@@ -466,17 +591,205 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
             println!("  (no sea/actuators/controller/simulation sections in the scenario: no time-domain run logged)");
         }
         println!(
-            "  recommended: l_T {:.4} m, A_T {:.4} m2, A_F {:.4} m2; {} = {:?}; wrote {}",
+            "  recommended: l_T {:.4} m, A_T {:.4} m2, A_F {:.4} m2, gains {:?}; {} = {:?}; wrote {}",
             design.l_t_m,
             design.at_m2,
             design.af_m2,
+            design.gains.tunable(),
             objs.join(", "),
             rec.f,
             d.join("recommended.json").display()
         );
+        let table = summary_table(&setup, &problem, &design)?;
+        write_atomic(&d.join("summary.csv"), table.csv.as_bytes()).map_err(Failure::runtime)?;
+        println!("{}", table.text);
     } else {
         println!("  no feasible design found");
     }
-    let _ = problem.num_constraints();
     Ok(())
+}
+
+/// Labels of the four gains with their units.
+const GAIN_LABELS: [&str; 4] = [
+    "T-foil pitch-rate gain [s]",
+    "T-foil heave-velocity gain [rad·s/m]",
+    "tab pitch-rate gain [s]",
+    "tab heave-velocity gain [rad·s/m]",
+];
+
+#[derive(Debug, Default)]
+struct Binding {
+    rejected: usize,
+    rejected_tfoil: usize,
+    rejected_tab: usize,
+    saturating_feasible: usize,
+    front_saturating: usize,
+    front_tfoil: usize,
+    front_tab: usize,
+    front_binding: usize,
+}
+
+/// Counts of designs whose angle (saturation) constraints bind: the last two constraints.
+fn binding_counts(archive: &[Record], front: &[usize], n_cons: usize) -> Binding {
+    let mut b = Binding::default();
+    if n_cons < 2 {
+        return b;
+    }
+    let (t, f) = (n_cons - 2, n_cons - 1);
+    for r in archive {
+        if r.g.len() != n_cons {
+            continue;
+        }
+        let (gt, gf) = (r.g[t], r.g[f]);
+        if gt > 0.0 || gf > 0.0 {
+            b.rejected += 1;
+            b.rejected_tfoil += usize::from(gt > 0.0);
+            b.rejected_tab += usize::from(gf > 0.0);
+        } else if r.cv <= 0.0 && (gt > -1.0 || gf > -1.0) {
+            b.saturating_feasible += 1;
+        }
+    }
+    for &i in front {
+        let r = &archive[i];
+        if r.g.len() != n_cons {
+            continue;
+        }
+        let (gt, gf) = (r.g[t], r.g[f]);
+        b.front_saturating += usize::from(gt > -1.0 || gf > -1.0);
+        b.front_tfoil += usize::from(gt > -1.0);
+        b.front_tab += usize::from(gf > -1.0);
+        b.front_binding += usize::from(gt > -0.2 || gf > -0.2);
+    }
+    b
+}
+
+/// `pareto.csv`: per Pareto design its archive index, the decision variables, the four gains
+/// it flies, objectives, constraints, CV, status and its response (saturation time, peaks,
+/// drag).
+fn pareto_csv(
+    vars: &[String],
+    objs: &[String],
+    cons: &[String],
+    idx: &[usize],
+    archive: &[Record],
+    designs: &[Design],
+    resp: &[Response],
+) -> String {
+    let mut head: Vec<String> = vec!["archive_index".into()];
+    head.extend(vars.iter().cloned());
+    head.extend(GAIN_NAMES.iter().map(|g| format!("gain_{g}")));
+    head.extend(objs.iter().cloned());
+    head.extend(cons.iter().map(|c| format!("g_{c}")));
+    head.extend(
+        [
+            "cv",
+            "status",
+            "tfoil_saturation_percent",
+            "tab_saturation_percent",
+            "tfoil_peak_command_deg",
+            "tab_peak_deviation_deg",
+            "induced_drag_n",
+            "appendage_drag_n",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    let mut s = head.join(",");
+    s.push('\n');
+    for ((&i, d), r) in idx.iter().zip(designs).zip(resp) {
+        let rec = &archive[i];
+        let mut row: Vec<String> = vec![i.to_string()];
+        row.extend(rec.x.iter().map(|v| format!("{v:e}")));
+        row.extend(d.gains.tunable().iter().map(|v| format!("{v:e}")));
+        row.extend(rec.f.iter().map(|v| format!("{v:e}")));
+        row.extend(rec.g.iter().map(|v| format!("{v:e}")));
+        row.push(format!("{:e}", rec.cv));
+        row.push(format!("{:?}", rec.status));
+        for v in [
+            100.0 * r.tfoil_saturation_fraction,
+            100.0 * r.tab_saturation_fraction,
+            r.tfoil_peak_deg,
+            r.tab_peak_deg,
+            r.induced_drag_n,
+            r.appendage_drag_n,
+        ] {
+            row.push(format!("{v:e}"));
+        }
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+pub(super) struct SummaryTable {
+    pub text: String,
+    pub csv: String,
+}
+
+/// Per condition: the naked hull, the baseline (the Fig. 10 reference layout l_T 1 m,
+/// A_T = A_F = 0.02 m² with the scenario's `design.controller` gains) and `design`: heave
+/// and pitch RMS, appendage drag, saturation time; reductions against the naked hull.
+pub(super) fn summary_table(
+    setup: &Setup,
+    problem: &RideControlProblem<AnyEvaluator>,
+    design: &Design,
+) -> Result<SummaryTable, Failure> {
+    let names = setup.condition_names();
+    let cases = [
+        ("naked hull", Design::naked()),
+        (
+            "baseline (l_T 1 m, A_T = A_F = 0.02 m2, scenario gains)",
+            super::tune::reference_design(setup.section.controller),
+        ),
+        ("recommended", *design),
+    ];
+    let mut evals = Vec::new();
+    for (_, d) in &cases {
+        evals.push(problem.evaluate_conditions(d).map_err(Failure::runtime)?);
+    }
+    let irregular = problem.evaluator().is_irregular();
+    let (h, p) = if irregular {
+        ("heave RMS m", "pitch RMS deg")
+    } else {
+        ("heave RAO", "pitch RAO")
+    };
+    let mut text = format!(
+        "  summary per condition (model scale): {:<58} {:>12} {:>7} {:>12} {:>7} {:>10} {:>9} {:>9}\n",
+        "case", h, "red. %", p, "red. %", "drag N", "T-foil %", "tab %"
+    );
+    let mut csv = String::from("condition,weight,case,heave,heave_reduction_percent,pitch,pitch_reduction_percent,appendage_drag_n,tfoil_saturation_percent,tab_saturation_percent\n");
+    for (c, name) in names.iter().enumerate() {
+        text.push_str(&format!(
+            "  condition {name} (weight {}):\n",
+            evals[0][c].weight
+        ));
+        let naked = &evals[0][c].response;
+        for ((case, _), e) in cases.iter().zip(&evals) {
+            let r = &e[c].response;
+            let red = |v: f64, n: f64| if n > 0.0 { 100.0 * (1.0 - v / n) } else { 0.0 };
+            text.push_str(&format!(
+                "    {:<92} {:>12.5} {:>7.1} {:>12.5} {:>7.1} {:>10.3} {:>9.3} {:>9.3}\n",
+                case,
+                r.heave,
+                red(r.heave, naked.heave),
+                r.pitch,
+                red(r.pitch, naked.pitch),
+                r.appendage_drag_n,
+                100.0 * r.tfoil_saturation_fraction,
+                100.0 * r.tab_saturation_fraction
+            ));
+            csv.push_str(&format!(
+                "{name},{},{case},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+                e[c].weight,
+                r.heave,
+                red(r.heave, naked.heave),
+                r.pitch,
+                red(r.pitch, naked.pitch),
+                r.appendage_drag_n,
+                100.0 * r.tfoil_saturation_fraction,
+                100.0 * r.tab_saturation_fraction
+            ));
+        }
+    }
+    Ok(SummaryTable { text, csv })
 }

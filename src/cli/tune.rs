@@ -73,12 +73,13 @@ pub fn run(args: TuneArgs) -> CmdResult {
         return Err(anyhow!("`--budget` = {}: expected ≥ 6 evaluations", args.budget).into());
     }
     let setup = load(&args.scenario)?;
-    let p = problem(&setup, setup.section.bounds, false)?;
+    let bounds = setup.bounds().map_err(super::optimize::setup_failure)?;
+    let p = problem(&setup, bounds, false)?;
     let start = setup
         .section
         .selected
         .unwrap_or_else(|| reference_design(setup.section.controller));
-    let r = tune(&p, &start, &setup.section.bounds, args.budget).map_err(Failure::runtime)?;
+    let r = tune(&p, &start, &bounds, args.budget).map_err(Failure::runtime)?;
     let names: Vec<String> = p
         .objectives()
         .iter()

@@ -2,7 +2,9 @@
 //! bounds, limits, the controller and (after tuning or optimisation) the selected design.
 
 use super::drag::DragModel;
-use super::problem::{ControllerGains, Design, DesignBounds, Limits, Objective, SeaSpec};
+use super::problem::{
+    Aggregate, ControllerGains, Design, DesignBounds, Limits, Objective, SeaSpec,
+};
 use crate::error::InvalidInput;
 use serde::{Deserialize, Serialize};
 
@@ -43,6 +45,83 @@ pub struct DesignSection {
     /// `stability`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub selected: Option<Design>,
+    /// Optimise the four rate gains together with the layout (co-design; `optimize
+    /// --co-design` / `--fixed-gains` override it). Default false: every design flies
+    /// `controller`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub co_design: bool,
+    /// Where the co-design gain bounds come from: `"physical"` (default: from the design
+    /// sea, [`GainBoundsRule::Physical`]) or `"explicit"` (`bounds.gains`).
+    #[serde(default, skip_serializing_if = "GainBoundsRule::is_default")]
+    pub gain_bounds: GainBoundsRule,
+    /// The multiple of the naked hull's RMS feedback signal at which a gain on its physical
+    /// bound commands the angle limit (default 1: far beyond the 3σ sizing rule, so the
+    /// saturation constraints, not the box, limit the gains).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain_bound_sigma: Option<f64>,
+    /// The operational profile: the conditions every design is judged in (absent: the one
+    /// condition of the scenario's own speed, heading, sea and seed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub conditions: Option<Vec<Condition>>,
+    /// How the conditions' objectives combine: `"mean"` (weighted, default) or `"worst"`.
+    #[serde(default, skip_serializing_if = "is_mean")]
+    pub aggregate: Aggregate,
+    /// Report the objectives at full scale by Froude scaling (needs the hull file's
+    /// `froude_scale`); default false: the scenario's own scale.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub full_scale: bool,
+}
+
+fn is_mean(a: &Aggregate) -> bool {
+    *a == Aggregate::Mean
+}
+
+/// The rule for the co-design gain bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GainBoundsRule {
+    /// Each gain from 0 to the value at which the surface's command reaches its angle limit
+    /// (T-foil `tfoil_max_deg`, tab `min(tab_bias_deg, tab_max_deg − tab_bias_deg)`) when
+    /// its feedback signal is `gain_bound_sigma` times its RMS on the naked hull in the
+    /// design sea (frequency domain): `k_max = δ_max / (sigma · σ_signal)`, with the signs
+    /// of the default bounds (T-foil gains ≥ 0, tab pitch gain ≤ 0, tab heave gain ≥ 0).
+    #[default]
+    Physical,
+    /// `bounds.gains` as written.
+    Explicit,
+}
+
+impl GainBoundsRule {
+    fn is_default(&self) -> bool {
+        *self == GainBoundsRule::default()
+    }
+}
+
+/// One operating condition of an operational profile (`design.conditions[i]`); every field
+/// but `weight` defaults to the scenario's own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    /// A label for tables (default `condition <i>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Forward speed (same layout as the top-level `speed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<crate::scenario::SpeedSpec>,
+    /// Wave heading β \[deg\] (180 = head seas); the sea's heading follows it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_deg: Option<f64>,
+    /// The sea (same layout as the top-level `sea`: P-M with Hs, ITTC/JONSWAP with Hs and
+    /// Tp, ...); its `heading_deg` is set to the condition's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea: Option<crate::waves::SeaConfig>,
+    /// Wave seeds (default: `simulation.seed`); the condition's result is the mean over
+    /// them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<Vec<u64>>,
+    /// Weight (≥ 0; the weights must sum to a positive number): e.g. the fraction of the
+    /// operating time spent in the condition.
+    pub weight: f64,
 }
 
 fn default_objectives() -> Vec<String> {
@@ -72,6 +151,18 @@ impl DesignSection {
         }
         if let Some(d) = &self.drag {
             d.validate()?;
+        }
+        if let Some(sigma) = self.gain_bound_sigma {
+            if !(sigma.is_finite() && sigma > 0.0) {
+                return Err(InvalidInput::new(
+                    "design.gain_bound_sigma",
+                    sigma,
+                    "a finite number > 0",
+                ));
+            }
+        }
+        if let Some(c) = &self.conditions {
+            validate_conditions(c)?;
         }
         if self.exposure_s.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
             return Err(InvalidInput::new(
@@ -106,4 +197,52 @@ impl DesignSection {
         }
         Ok(out)
     }
+}
+
+/// Check the list of conditions: at least one, weights finite and ≥ 0 with a positive sum,
+/// seeds non-empty when given, headings in [−360, 360]. (Each condition's speed and sea are
+/// checked when its scenario is built, naming `design.conditions[i]`.)
+pub fn validate_conditions(c: &[Condition]) -> Result<(), InvalidInput> {
+    if c.is_empty() {
+        return Err(InvalidInput::new(
+            "design.conditions",
+            "[]",
+            "at least one condition (or no `conditions` field: the scenario's own)",
+        ));
+    }
+    let mut sum = 0.0;
+    for (i, k) in c.iter().enumerate() {
+        if !(k.weight.is_finite() && k.weight >= 0.0) {
+            return Err(InvalidInput::new(
+                format!("design.conditions[{i}].weight"),
+                k.weight,
+                "a finite weight >= 0",
+            ));
+        }
+        sum += k.weight;
+        if k.seeds.as_ref().is_some_and(|s| s.is_empty()) {
+            return Err(InvalidInput::new(
+                format!("design.conditions[{i}].seeds"),
+                "[]",
+                "at least one seed (or no `seeds`: simulation.seed)",
+            ));
+        }
+        if let Some(h) = k.heading_deg {
+            if !(h.is_finite() && (-360.0..=360.0).contains(&h)) {
+                return Err(InvalidInput::new(
+                    format!("design.conditions[{i}].heading_deg"),
+                    h,
+                    "in [-360, 360] deg",
+                ));
+            }
+        }
+    }
+    if !(sum > 0.0 && sum.is_finite()) {
+        return Err(InvalidInput::new(
+            "design.conditions.weight",
+            sum,
+            "weights summing to a finite number > 0",
+        ));
+    }
+    Ok(())
 }

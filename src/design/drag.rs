@@ -17,9 +17,20 @@
 //!   comes with a drag component `L₀ tan δ₀`. A T-foil has no mean deflection (its mean lift
 //!   and so its mean induced drag are zero).
 //!
-//! What it leaves out, on purpose: the induced drag of the *fluctuating* lift (it needs the
-//! lift history of a run: `C_D,i = C_L²/(π e A_e)`, timedomain.md §2.2), the struts and
-//! their junctions, spray and ventilation. It is a static, deterministic function of the
+//! - **the induced drag of the fluctuating lift** ([`induced_drag_n`]): a surface of
+//!   planform area `S` and aspect ratio `AR` carrying the lift `L(t)` has the induced drag
+//!   `D_i = q S C_L²/(π e AR) = L²/(q S π e AR)` (the `C_D = C_D0 + C_L²/(π e AR)` of the
+//!   lift-drag model in MSS `coeffLiftDrag.m`, with its Oswald factor `e = 0.7`,
+//!   [`SPAN_EFFICIENCY`]; timedomain.md §2.2); its time mean is `mean(L²)/(q S π e AR)`.
+//!   The time-domain evaluator takes `mean(L²)` from the simulated lift of every surface
+//!   (the whole lift of a T-foil: deflection plus motion-induced angle of attack, stall
+//!   clipped; a tab's lift about its bias, the bias lift being priced by its deflection drag
+//!   above); the frequency-domain evaluator from the spectral variance of the same linear
+//!   lift. For `n` identical surfaces sharing the total lift and area the sum over them is
+//!   the same expression in the totals. This is the part of the price of size that grows with
+//!   how hard the controller drives the surfaces.
+//!
+//! What it leaves out, on purpose: the struts and their junctions, spray and ventilation. It is a static, deterministic function of the
 //! design, cheap enough to be an objective next to simulated motions: the Pareto set then
 //! shows how much motion each newton of appendage drag buys.
 //!
@@ -125,6 +136,22 @@ impl DragModel {
     }
 }
 
+/// Oswald (span) efficiency factor `e` of the induced drag, 0.7 as in the lift-drag model of
+/// MSS `coeffLiftDrag.m` (timedomain.md §2.2).
+pub const SPAN_EFFICIENCY: f64 = 0.7;
+
+/// Mean induced drag \[N\] of a lifting surface (or `n` identical ones with the totals) of
+/// planform area `area_m2` and aspect ratio `aspect_ratio` whose lift has the mean square
+/// `mean_lift_sq_n2` \[N²\] at the dynamic pressure `q_pa` = ½ρU²:
+/// `mean(L²)/(q S π e AR)` with `e` = [`SPAN_EFFICIENCY`] (see the module docs). 0 when any
+/// input is not positive.
+pub fn induced_drag_n(mean_lift_sq_n2: f64, q_pa: f64, area_m2: f64, aspect_ratio: f64) -> f64 {
+    if !(mean_lift_sq_n2 > 0.0 && q_pa > 0.0 && area_m2 > 0.0 && aspect_ratio > 0.0) {
+        return 0.0;
+    }
+    mean_lift_sq_n2 / (q_pa * area_m2 * std::f64::consts::PI * SPAN_EFFICIENCY * aspect_ratio)
+}
+
 /// ITTC-1957 model-ship correlation line `C_F = 0.075 / (log10 Re − 2)²`. Below Re = 1e4
 /// (outside any foil's range; the line's pole is at Re = 100) the value at 1e4 is returned.
 pub fn ittc57_friction(re: f64) -> f64 {
@@ -147,6 +174,27 @@ mod tests {
             ittc57_friction(1e4),
             max_relative = 0.0
         );
+    }
+
+    #[test]
+    fn induced_drag_is_cl_squared_over_pi_e_ar() {
+        // C_L = 0.3 on 0.02 m² of AR 3 at q = 7000 Pa: D = q S C_L²/(π e AR).
+        let (q, s, ar, cl) = (7000.0, 0.02, 3.0, 0.3);
+        let lift = q * s * cl;
+        let expect = q * s * cl * cl / (std::f64::consts::PI * SPAN_EFFICIENCY * ar);
+        assert_relative_eq!(
+            induced_drag_n(lift * lift, q, s, ar),
+            expect,
+            max_relative = 1e-14
+        );
+        // n identical surfaces with the totals: the same drag as n times one.
+        let one = induced_drag_n((lift / 2.0).powi(2), q, s / 2.0, ar);
+        assert_relative_eq!(
+            2.0 * one,
+            induced_drag_n(lift * lift, q, s, ar),
+            max_relative = 1e-14
+        );
+        assert_eq!(induced_drag_n(0.0, q, s, ar), 0.0);
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //!   [`config`]: the scenario's `design` section; [`time_domain`]: the evaluator that
 //!   simulates each design with the closed loop of `ridecontrol run`; [`setup`]: a design
 //!   study from a scenario file (database, problem, the scenario of one design);
+//! - [`profile`]: operational-profile (robust) design over several conditions;
 //! - [`drag`]: the appendage drag of a design's foils and tabs (the `appendage_drag`
 //!   objective, the price of size);
 //! - [`synthetic`]: a plausible synthetic model-scale wave-piercing catamaran database for
@@ -26,6 +27,7 @@
 pub mod config;
 pub mod drag;
 pub mod problem;
+pub mod profile;
 pub mod report;
 pub mod setup;
 pub mod stability;
@@ -34,12 +36,14 @@ pub mod synthetic;
 pub mod time_domain;
 pub mod tune;
 
-pub use config::DesignSection;
+pub use config::{Condition, DesignSection, GainBoundsRule};
 pub use drag::DragModel;
 pub use problem::{
-    surfaces, ControllerGains, Design, DesignBounds, DesignError, FrequencyDomainEvaluator, Limits,
-    MotionEvaluator, Objective, Response, RideControlProblem, SeaSpec, GAIN_NAMES,
+    surfaces, Aggregate, ConditionEvaluation, ConditionResponse, ControllerGains, Design,
+    DesignBounds, DesignError, FrequencyDomainEvaluator, Limits, MotionEvaluator, Objective,
+    Response, RideControlProblem, SeaSpec, GAIN_NAMES,
 };
+pub use profile::{ProfileCondition, ProfileEvaluator};
 pub use time_domain::{
     design_sections, AnyEvaluator, DesignRun, EvaluatorChoice, TimeDomainEvaluator,
 };

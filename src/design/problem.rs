@@ -92,11 +92,13 @@
 //! 1. Q. Zhu, Y. Ma, "A design of T-foil and trim tab for fast catamaran based on NSGA-II",
 //!    *Journal of Hydrodynamics* 32 (2020).
 
-use crate::design::drag::DragModel;
-use crate::design::stability::{analyse, FeedbackGains, FreezeFrequency, LiftingSurface};
+use crate::design::drag::{induced_drag_n, DragModel};
+use crate::design::stability::{
+    analyse, FeedbackGains, FreezeFrequency, LiftingSurface, SurfaceKind,
+};
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
-use crate::metrics::{gaussian_mean_abs, msi_iso, msi_ohanlon_mccauley, wf_response};
+use crate::metrics::{gaussian_mean_abs, msi_iso, msi_ohanlon_mccauley, normal_cdf, wf_response};
 use crate::optim::{Evaluation, Problem};
 use crate::waves::Spectrum;
 use nalgebra::Matrix2;
@@ -173,6 +175,11 @@ pub struct Limits {
     pub tab_bias_deg: f64,
     /// Peak factor `k` of the peak estimate `k σ` in irregular seas.
     pub peak_factor: f64,
+    /// Tolerated fraction of the time a surface may be *commanded* beyond its angle limits
+    /// (the angle constraints are `fraction / tolerance − 1 ≤ 0`); default 0.003, the
+    /// 3σ sizing rule of ride-control servos (a Gaussian command with `3σ = limit` is beyond
+    /// it 0.27 % of the time, timedomain.md §2.2).
+    pub saturation_tolerance: f64,
 }
 
 impl Default for Limits {
@@ -185,6 +192,7 @@ impl Default for Limits {
             // run at ~0.8 s encounter period): √(2 ln 750) ≈ 3.6; with 3 the time-domain
             // run of a tuned design exceeded the 15° T-foil limit (16.4°).
             peak_factor: 3.7,
+            saturation_tolerance: 0.003,
         }
     }
 }
@@ -201,6 +209,14 @@ impl Limits {
             if !(v.is_finite() && v > 0.0) {
                 return Err(InvalidInput::new(name, v, "a finite number > 0"));
             }
+        }
+        let tol = self.saturation_tolerance;
+        if !(tol > 0.0 && tol < 1.0) {
+            return Err(InvalidInput::new(
+                "design.limits.saturation_tolerance",
+                tol,
+                "a fraction of the time in (0, 1)",
+            ));
         }
         if !(self.tab_bias_deg > 0.0 && self.tab_bias_deg < self.tab_max_deg) {
             return Err(InvalidInput::new(
@@ -352,6 +368,22 @@ impl Objective {
         }
     }
 
+    /// Axis label with the quantity and its unit: RMS values in an irregular sea, RAOs in
+    /// regular waves (`irregular` false).
+    pub fn label(&self, irregular: bool) -> &'static str {
+        match (self, irregular) {
+            (Self::Heave, true) => "heave RMS [m]",
+            (Self::Heave, false) => "heave RAO |η3|/ζa [-]",
+            (Self::Pitch, true) => "pitch RMS [deg]",
+            (Self::Pitch, false) => "pitch RAO |η5|/(kζa) [-]",
+            (Self::BowAcceleration, true) => "bow vertical acceleration RMS [m/s²]",
+            (Self::BowAcceleration, false) => "bow vertical acceleration per ζa [1/s²]",
+            (Self::Msi, _) => "MSI at the bow, O'Hanlon-McCauley 2 h [%]",
+            (Self::MsiIso, _) => "MSI at the bow, ISO 2631-1 [%]",
+            (Self::AppendageDrag, _) => "appendage drag [N]",
+        }
+    }
+
     /// Short name.
     pub fn name(&self) -> &'static str {
         match self {
@@ -385,11 +417,23 @@ pub struct Response {
     /// ISO 2631-1 MSI at the bow over the exposure time \[%\].
     #[serde(default)]
     pub msi_iso_percent: f64,
-    /// Appendage drag of the design's foils and tabs at the design speed \[N\]
-    /// ([`crate::design::drag`]; filled by [`RideControlProblem::evaluate_design`], not by
-    /// the evaluators).
+    /// Appendage drag of the design's foils and tabs at the design speed \[N\]: the static
+    /// part of [`crate::design::drag`] (filled by [`RideControlProblem::evaluate_design`])
+    /// plus [`Response::induced_drag_n`].
     #[serde(default)]
     pub appendage_drag_n: f64,
+    /// Mean induced drag of the fluctuating lift of the foils and tabs \[N\] (filled by the
+    /// evaluators that know the lift history: the time-domain one and, from the spectral
+    /// lift variance, the frequency-domain one; [`crate::design::drag`]).
+    #[serde(default)]
+    pub induced_drag_n: f64,
+    /// Fraction of the time the T-foil is commanded beyond `|δ| ≤ tfoil_max_deg` (worst
+    /// T-foil; the frequency-domain evaluator: the Gaussian exceedance probability).
+    #[serde(default)]
+    pub tfoil_saturation_fraction: f64,
+    /// Fraction of the time the trim tab is commanded outside `0 ≤ δ ≤ tab_max_deg`.
+    #[serde(default)]
+    pub tab_saturation_fraction: f64,
 }
 
 impl Response {
@@ -418,6 +462,33 @@ pub trait MotionEvaluator: Sync {
     fn tab_x_m(&self) -> f64;
     /// The angle limits the constraints are measured against.
     fn limits(&self) -> Limits;
+    /// The databases of the operating conditions, in order (default: the one database).
+    fn databases(&self) -> Vec<&HydroDatabase> {
+        vec![self.database()]
+    }
+    /// The response of `design` in every operating condition, in the order of
+    /// [`Self::databases`] (default: the one condition, weight 1).
+    fn condition_responses(
+        &self,
+        design: &Design,
+    ) -> Result<Vec<ConditionResponse<'_>>, DesignError> {
+        Ok(vec![ConditionResponse {
+            weight: 1.0,
+            response: self.response(design)?,
+            database: self.database(),
+        }])
+    }
+}
+
+/// The response of a design in one operating condition.
+#[derive(Debug, Clone)]
+pub struct ConditionResponse<'a> {
+    /// The condition's weight (> 0).
+    pub weight: f64,
+    /// The response.
+    pub response: Response,
+    /// The condition's database (its speed and heading).
+    pub database: &'a HydroDatabase,
 }
 
 /// The lifting surfaces of a design (areas of 0 are left out).
@@ -660,6 +731,23 @@ impl FrequencyDomainEvaluator {
         Ok(())
     }
 
+    /// RMS of the heave velocity \[m/s\] and of the pitch rate \[rad/s\] of `design` in
+    /// the sea (a regular wave: the RMS of the sinusoid, amplitude/√2): the feedback
+    /// signals of the rate gains, for the physical gain bounds.
+    pub fn rate_rms(&self, design: &Design) -> Result<(f64, f64), DesignError> {
+        let (mut v2, mut q2) = (0.0, 0.0);
+        self.solve(design, |l, e3, e5| {
+            v2 += l.weight * e3.norm_sqr() * l.omega_e * l.omega_e;
+            q2 += l.weight * e5.norm_sqr() * l.omega_e * l.omega_e;
+        })?;
+        let s = if self.is_irregular() {
+            1.0
+        } else {
+            self.amplitude_m / std::f64::consts::SQRT_2
+        };
+        Ok((s * v2.sqrt(), s * q2.sqrt()))
+    }
+
     /// The sea.
     pub fn sea(&self) -> &SeaSpec {
         &self.sea
@@ -716,6 +804,12 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         let tab = (design.af_m2 > 0.0).then_some(&design.gains.tab);
         let (mut h2, mut p2, mut a2, mut df2, mut dt2) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let (mut a2w2, mut aw2) = (0.0, 0.0);
+        // Variance of the T-foil's whole angle of attack (deflection + motion-induced).
+        let mut at2 = 0.0;
+        let (rho, u) = (self.db.rho_kg_m3, self.db.speed_mps);
+        let surf = surfaces(design, self.tab_x_m)?;
+        let foil_surface = surf.iter().find(|s| s.kind == SurfaceKind::TFoil);
+        let tab_surface = surf.iter().find(|s| s.kind == SurfaceKind::TrimTab);
         let mut regular_we = 0.0;
         self.solve(design, |l, e3, e5| {
             let we = l.omega_e;
@@ -729,7 +823,16 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             regular_we = we;
             if let Some(g) = foil {
                 let r = gains_row(g, we);
-                dt2 += l.weight * (r[0] * e3 + r[1] * e5).norm_sqr();
+                let delta = r[0] * e3 + r[1] * e5;
+                dt2 += l.weight * delta.norm_sqr();
+                if let Some(s) = foil_surface.filter(|s| s.motion_induced && u > 0.0) {
+                    // α_ind = −η5 + (−η̇3 + x η̇5)/U (η5 bow down), as the time-domain lift.
+                    let iw = Complex64::new(0.0, we);
+                    let induced = -e5 + (-iw * e3 + iw * e5 * s.x_m) / u;
+                    at2 += l.weight * (delta + induced).norm_sqr();
+                } else {
+                    at2 += l.weight * delta.norm_sqr();
+                }
             }
             if let Some(g) = tab {
                 let r = gains_row(g, we);
@@ -756,14 +859,51 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
                 self.amplitude_m * aw2.sqrt() / std::f64::consts::SQRT_2,
             )
         };
+        // Saturation: the Gaussian exceedance probability of the command's spread in an
+        // irregular sea, the fraction of a period beyond the limit for a sinusoid.
+        let lim = &self.limits;
+        let (tf_max, tab_lo, tab_hi) = (
+            lim.tfoil_max_deg.to_radians(),
+            lim.tab_bias_deg.to_radians(),
+            (lim.tab_max_deg - lim.tab_bias_deg).to_radians(),
+        );
+        let beyond = |spread: f64, limit: f64| -> f64 {
+            if !(spread > 0.0) {
+                return 0.0;
+            }
+            if self.is_irregular() {
+                1.0 - normal_cdf(limit / spread)
+            } else if spread > limit {
+                (limit / spread).acos() / std::f64::consts::PI
+            } else {
+                0.0
+            }
+        };
+        let (st, sf) = (amp * dt2.sqrt(), amp * df2.sqrt());
+        // Mean square lift = K² × variance of the angle (mean zero about the bias).
+        let q = 0.5 * rho * u * u;
+        let mut induced = 0.0;
+        if let Some(s) = foil_surface {
+            let k = s.lift_per_rad_n(rho, u);
+            let ms = k * k * at2 * amp * amp * if self.is_irregular() { 1.0 } else { 0.5 };
+            induced += induced_drag_n(ms, q, s.area_m2, s.aspect_ratio);
+        }
+        if let Some(s) = tab_surface {
+            let k = s.lift_per_rad_n(rho, u);
+            let ms = k * k * df2 * amp * amp * if self.is_irregular() { 1.0 } else { 0.5 };
+            induced += induced_drag_n(ms, q, s.area_m2, s.aspect_ratio);
+        }
         Ok(Response {
             heave: h2.sqrt(),
             pitch: p2.sqrt() * self.pitch_scale,
             bow_acceleration: a2.sqrt(),
-            tfoil_peak_deg: (peak * amp * dt2.sqrt()).to_degrees(),
-            tab_peak_deg: (peak * amp * df2.sqrt()).to_degrees(),
+            tfoil_peak_deg: (peak * st).to_degrees(),
+            tab_peak_deg: (peak * sf).to_degrees(),
             msi_percent: msi,
             msi_iso_percent: msi_iso(aw_rms * self.exposure_s.sqrt()),
+            induced_drag_n: induced,
+            tfoil_saturation_fraction: 2.0 * beyond(st, tf_max),
+            tab_saturation_fraction: beyond(sf, tab_lo) + beyond(sf, tab_hi),
             ..Response::default()
         })
     }
@@ -837,6 +977,35 @@ impl DesignBounds {
     }
 }
 
+/// How the objectives of several operating conditions are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The weighted mean `Σ w_c f_c / Σ w_c` (the expected value over the operational
+    /// profile).
+    #[default]
+    Mean,
+    /// The worst condition `max_c f_c` (weights ignored).
+    Worst,
+}
+
+impl Aggregate {
+    /// Combine per-condition values `(weight, value)` (in the conditions' order).
+    pub fn combine(self, values: &[(f64, f64)]) -> f64 {
+        match self {
+            Aggregate::Mean => {
+                let (mut num, mut den) = (0.0, 0.0);
+                for &(w, f) in values {
+                    num += w * f;
+                    den += w;
+                }
+                num / den
+            }
+            Aggregate::Worst => values.iter().map(|v| v.1).fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
 /// The ride-control design problem for the optimiser.
 pub struct RideControlProblem<E: MotionEvaluator> {
     evaluator: E,
@@ -844,12 +1013,25 @@ pub struct RideControlProblem<E: MotionEvaluator> {
     bounds: DesignBounds,
     base_gains: ControllerGains,
     co_design: bool,
-    /// |value| of each Routh-Hurwitz condition for the naked hull (normalisation).
-    rh_scale: Vec<f64>,
+    /// Per condition: |value| of each Routh-Hurwitz condition for the naked hull
+    /// (normalisation).
+    rh_scale: Vec<Vec<f64>>,
     /// Names of the Routh-Hurwitz conditions.
     rh_names: Vec<String>,
     id_extra: String,
     drag: DragModel,
+    aggregate: Aggregate,
+}
+
+/// The evaluation of one design in one operating condition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionEvaluation {
+    /// The condition's weight.
+    pub weight: f64,
+    /// Its response (with the appendage drag at its speed).
+    pub response: Response,
+    /// Its objectives and constraints.
+    pub evaluation: Evaluation,
 }
 
 impl<E: MotionEvaluator> RideControlProblem<E> {
@@ -869,20 +1051,26 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
                 InvalidInput::new("design.objectives", "[]", "at least one objective").into(),
             );
         }
-        let naked = analyse(db, &[], FreezeFrequency::default())
-            .map_err(|e| DesignError::Stability(e.to_string()))?;
-        let rh_scale = naked
-            .routh_hurwitz
-            .iter()
-            .map(|c| {
-                if c.value.abs() > 0.0 {
-                    c.value.abs()
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        let rh_names = naked.routh_hurwitz.iter().map(|c| c.name.clone()).collect();
+        let mut rh_scale = Vec::new();
+        let mut rh_names = Vec::new();
+        for db in evaluator.databases() {
+            let naked = analyse(db, &[], FreezeFrequency::default())
+                .map_err(|e| DesignError::Stability(e.to_string()))?;
+            rh_scale.push(
+                naked
+                    .routh_hurwitz
+                    .iter()
+                    .map(|c| {
+                        if c.value.abs() > 0.0 {
+                            c.value.abs()
+                        } else {
+                            1.0
+                        }
+                    })
+                    .collect(),
+            );
+            rh_names = naked.routh_hurwitz.iter().map(|c| c.name.clone()).collect();
+        }
         let id_extra = format!("{objectives:?};{bounds:?};{base_gains:?};co_design={co_design}");
         Ok(Self {
             evaluator,
@@ -894,6 +1082,7 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
             rh_names,
             id_extra,
             drag: DragModel::default(),
+            aggregate: Aggregate::Mean,
         })
     }
 
@@ -908,6 +1097,17 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         self
     }
 
+    /// Combine the conditions of an operational profile by `aggregate` (default
+    /// [`Aggregate::Mean`]; part of the id when not the default). Constraints always take
+    /// the worst condition: they must hold in every one.
+    pub fn with_aggregate(mut self, aggregate: Aggregate) -> Self {
+        if aggregate != Aggregate::Mean {
+            self.id_extra.push_str(&format!(";aggregate={aggregate:?}"));
+        }
+        self.aggregate = aggregate;
+        self
+    }
+
     /// The evaluator.
     pub fn evaluator(&self) -> &E {
         &self.evaluator
@@ -916,6 +1116,21 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
     /// The objectives.
     pub fn objectives(&self) -> &[Objective] {
         &self.objectives
+    }
+
+    /// The decision-variable bounds.
+    pub fn design_bounds(&self) -> &DesignBounds {
+        &self.bounds
+    }
+
+    /// Whether the gains are decision variables.
+    pub fn co_design(&self) -> bool {
+        self.co_design
+    }
+
+    /// How the conditions are combined.
+    pub fn aggregate(&self) -> Aggregate {
+        self.aggregate
     }
 
     /// Names of the decision variables.
@@ -930,15 +1145,17 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         v
     }
 
-    /// Names of the constraints.
+    /// Names of the constraints: the Routh-Hurwitz conditions, then `tfoil_saturation` and
+    /// `tab_saturation` (fraction of the time commanded beyond the angle limits over the
+    /// tolerance, minus 1).
     pub fn constraint_names(&self) -> Vec<String> {
         let mut v: Vec<String> = self
             .rh_names
             .iter()
             .map(|n| format!("routh_hurwitz_{n}"))
             .collect();
-        v.push("tfoil_angle".into());
-        v.push("tab_angle".into());
+        v.push("tfoil_saturation".into());
+        v.push("tab_saturation".into());
         v
     }
 
@@ -957,37 +1174,113 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         }
     }
 
-    /// Objectives and constraints of a design (also the naked hull or any fixed design).
-    pub fn evaluate_design(&self, d: &Design) -> Result<(Response, Evaluation), DesignError> {
-        let mut r = self.evaluator.response(d)?;
-        let db = self.evaluator.database();
+    /// The objectives and constraints of design `d` in every condition of the evaluator
+    /// (one for a single-condition evaluator), each condition's appendage drag at its speed
+    /// and its stability constraints on its database.
+    pub fn evaluate_conditions(&self, d: &Design) -> Result<Vec<ConditionEvaluation>, DesignError> {
+        let conditions = self.evaluator.condition_responses(d)?;
         let surf = surfaces(d, self.evaluator.tab_x_m())?;
         let lim = self.evaluator.limits();
-        r.appendage_drag_n = self.drag.appendage_drag_n(
-            &surf,
-            db.rho_kg_m3,
-            db.speed_mps,
-            lim.tab_bias_deg.to_radians(),
-        );
-        let report = analyse(db, &surf, FreezeFrequency::default())
-            .map_err(|e| DesignError::Stability(e.to_string()))?;
-        let mut g: Vec<f64> = report
-            .routh_hurwitz
-            .iter()
-            .zip(&self.rh_scale)
-            .map(|(c, s)| -c.value / s)
+        let tol = lim.saturation_tolerance;
+        let mut out = Vec::with_capacity(conditions.len());
+        for (c, cond) in conditions.into_iter().enumerate() {
+            let mut r = cond.response;
+            let db = cond.database;
+            r.appendage_drag_n = self.drag.appendage_drag_n(
+                &surf,
+                db.rho_kg_m3,
+                db.speed_mps,
+                lim.tab_bias_deg.to_radians(),
+            ) + r.induced_drag_n;
+            let report = analyse(db, &surf, FreezeFrequency::default())
+                .map_err(|e| DesignError::Stability(e.to_string()))?;
+            let scale = &self.rh_scale[c.min(self.rh_scale.len() - 1)];
+            let mut g: Vec<f64> = report
+                .routh_hurwitz
+                .iter()
+                .zip(scale)
+                .map(|(c, s)| -c.value / s)
+                .collect();
+            g.resize(scale.len(), 1.0);
+            g.push(r.tfoil_saturation_fraction / tol - 1.0);
+            g.push(r.tab_saturation_fraction / tol - 1.0);
+            let f = self.objectives.iter().map(|&o| r.objective(o)).collect();
+            out.push(ConditionEvaluation {
+                weight: cond.weight,
+                response: r,
+                evaluation: Evaluation {
+                    objectives: f,
+                    constraints: g,
+                },
+            });
+        }
+        Ok(out)
+    }
+
+    /// Combine per-condition evaluations: objectives by the problem's [`Aggregate`], every
+    /// constraint by its worst condition, and the response's fields by the weighted mean
+    /// (the saturation fractions and angle peaks by their worst condition).
+    pub fn combine(&self, conditions: &[ConditionEvaluation]) -> (Response, Evaluation) {
+        if conditions.len() == 1 {
+            let c = &conditions[0];
+            return (c.response, c.evaluation.clone());
+        }
+        let agg = |get: &dyn Fn(&ConditionEvaluation) -> f64| -> f64 {
+            let v: Vec<(f64, f64)> = conditions.iter().map(|c| (c.weight, get(c))).collect();
+            self.aggregate.combine(&v)
+        };
+        let mean = |get: &dyn Fn(&Response) -> f64| -> f64 {
+            let v: Vec<(f64, f64)> = conditions
+                .iter()
+                .map(|c| (c.weight, get(&c.response)))
+                .collect();
+            Aggregate::Mean.combine(&v)
+        };
+        let worst = |get: &dyn Fn(&Response) -> f64| -> f64 {
+            conditions
+                .iter()
+                .map(|c| get(&c.response))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let n_f = self.objectives.len();
+        let n_g = conditions[0].evaluation.constraints.len();
+        let objectives = (0..n_f)
+            .map(|k| agg(&|c| c.evaluation.objectives[k]))
             .collect();
-        g.resize(self.rh_scale.len(), 1.0);
-        g.push(r.tfoil_peak_deg / lim.tfoil_max_deg - 1.0);
-        g.push(r.tab_peak_deg / lim.tab_bias_deg.min(lim.tab_max_deg - lim.tab_bias_deg) - 1.0);
-        let f = self.objectives.iter().map(|&o| r.objective(o)).collect();
-        Ok((
+        let constraints = (0..n_g)
+            .map(|k| {
+                conditions
+                    .iter()
+                    .map(|c| c.evaluation.constraints[k])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let r = Response {
+            heave: mean(&|r| r.heave),
+            pitch: mean(&|r| r.pitch),
+            bow_acceleration: mean(&|r| r.bow_acceleration),
+            tfoil_peak_deg: worst(&|r| r.tfoil_peak_deg),
+            tab_peak_deg: worst(&|r| r.tab_peak_deg),
+            msi_percent: mean(&|r| r.msi_percent),
+            msi_iso_percent: mean(&|r| r.msi_iso_percent),
+            appendage_drag_n: mean(&|r| r.appendage_drag_n),
+            induced_drag_n: mean(&|r| r.induced_drag_n),
+            tfoil_saturation_fraction: worst(&|r| r.tfoil_saturation_fraction),
+            tab_saturation_fraction: worst(&|r| r.tab_saturation_fraction),
+        };
+        (
             r,
             Evaluation {
-                objectives: f,
-                constraints: g,
+                objectives,
+                constraints,
             },
-        ))
+        )
+    }
+
+    /// Objectives and constraints of a design (also the naked hull or any fixed design):
+    /// [`Self::evaluate_conditions`] combined by [`Self::combine`].
+    pub fn evaluate_design(&self, d: &Design) -> Result<(Response, Evaluation), DesignError> {
+        Ok(self.combine(&self.evaluate_conditions(d)?))
     }
 }
 
@@ -1016,7 +1309,7 @@ impl<E: MotionEvaluator> Problem for RideControlProblem<E> {
     }
 
     fn num_constraints(&self) -> usize {
-        self.rh_scale.len() + 2
+        self.rh_names.len() + 2
     }
 
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, DesignError> {

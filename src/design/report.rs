@@ -1,5 +1,7 @@
 //! Results of a design optimisation: the Pareto set of the whole archive, the recommended
-//! design (closest to the utopia point in normalised objectives) and the SVG figures.
+//! design (closest to the utopia point in normalised objectives) and the SVG figures (the
+//! objective space, the design space, and a parallel-coordinates plot of the Pareto set's
+//! variables, gains, objectives and saturation).
 
 use crate::optim::sort::non_dominated;
 use crate::optim::{Record, Status};
@@ -112,8 +114,10 @@ fn scatter(
     Ok(())
 }
 
-/// SVG of objective 0 against objective 1: feasible archive (grey), Pareto set (red), pick.
+/// SVG of objective 0 against objective 1: feasible archive (grey), Pareto set (red), pick;
+/// `names` are the axis labels (quantity and unit), `title` says the sea and the scale.
 pub fn pareto_svg(
+    title: &str,
     names: (&str, &str),
     cloud: &[(f64, f64)],
     front: &[(f64, f64)],
@@ -123,7 +127,7 @@ pub fn pareto_svg(
     {
         let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        scatter(&root, "Objective space", names, cloud, front, pick)?;
+        scatter(&root, title, names, cloud, front, pick)?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
@@ -153,6 +157,119 @@ pub fn design_space_svg(
             )?;
         }
         root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+/// SVG parallel-coordinates plot: one vertical axis per column (`axes`: label with unit),
+/// each normalised to the range of its values over `rows` (the range printed at both ends),
+/// one polyline per row (grey), the row `pick` in blue and thicker.
+pub fn parallel_coordinates_svg(
+    title: &str,
+    axes: &[String],
+    rows: &[Vec<f64>],
+    pick: Option<usize>,
+) -> Result<String, String> {
+    let e = |e: &dyn std::fmt::Display| e.to_string();
+    let n = axes.len();
+    let width = (160 * n.max(2)) as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|x| e(&x))?;
+        let lo: Vec<f64> = (0..n)
+            .map(|k| rows.iter().map(|r| r[k]).fold(f64::INFINITY, f64::min))
+            .collect();
+        let hi: Vec<f64> = (0..n)
+            .map(|k| rows.iter().map(|r| r[k]).fold(f64::NEG_INFINITY, f64::max))
+            .collect();
+        let norm = |k: usize, v: f64| {
+            let w = hi[k] - lo[k];
+            if w > 0.0 && w.is_finite() {
+                (v - lo[k]) / w
+            } else {
+                0.5
+            }
+        };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(30)
+            .margin_bottom(80)
+            .build_cartesian_2d(-0.3f64..(n as f64 - 0.7), -0.08f64..1.08f64)
+            .map_err(|x| e(&x))?;
+        for (i, r) in rows.iter().enumerate() {
+            if Some(i) == pick {
+                continue;
+            }
+            let pts: Vec<(f64, f64)> = (0..n).map(|k| (k as f64, norm(k, r[k]))).collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    RGBColor(200, 60, 60).mix(0.35).stroke_width(1),
+                )))
+                .map_err(|x| e(&x))?;
+        }
+        if let Some(r) = pick.and_then(|p| rows.get(p)) {
+            let pts: Vec<(f64, f64)> = (0..n).map(|k| (k as f64, norm(k, r[k]))).collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(pts, BLUE.stroke_width(3))))
+                .map_err(|x| e(&x))?
+                .label("recommended")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLUE.stroke_width(3)));
+        }
+        let style = ("sans-serif", 12).into_font().color(&BLACK);
+        for k in 0..n {
+            let x = k as f64;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x, 0.0), (x, 1.0)],
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(|x| e(&x))?;
+            let fmt = |v: f64| {
+                if v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
+                    format!("{v:.4}")
+                } else {
+                    format!("{v:.3e}")
+                }
+            };
+            chart
+                .draw_series([
+                    Text::new(fmt(hi[k]), (x, 1.04), style.clone()),
+                    Text::new(fmt(lo[k]), (x, -0.03), style.clone()),
+                ])
+                .map_err(|x| e(&x))?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(|x| e(&x))?;
+        // Axis names under the plot, in two lines when long.
+        let area = root.dim_in_pixel();
+        let plot_w = area.0 as f64 - 60.0;
+        for (k, name) in axes.iter().enumerate() {
+            let px = 30.0 + plot_w * (k as f64 + 0.3) / (n as f64 - 0.4);
+            let (a, b) = match name.find(" [") {
+                Some(i) => (&name[..i], &name[i + 1..]),
+                None => (name.as_str(), ""),
+            };
+            root.draw(&Text::new(
+                a.to_string(),
+                (px as i32 - 50, area.1 as i32 - 60),
+                ("sans-serif", 12),
+            ))
+            .map_err(|x| e(&x))?;
+            root.draw(&Text::new(
+                b.to_string(),
+                (px as i32 - 50, area.1 as i32 - 44),
+                ("sans-serif", 12),
+            ))
+            .map_err(|x| e(&x))?;
+        }
+        root.present().map_err(|x| e(&x))?;
     }
     Ok(svg)
 }

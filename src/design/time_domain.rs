@@ -40,8 +40,11 @@
 //! computed by the problem as for every evaluator. The full [`Metrics`] (MSI, limit
 //! fractions, ...) of a design come from [`TimeDomainEvaluator::simulate`].
 
+use super::drag::SPAN_EFFICIENCY;
 use super::problem::{Design, DesignError, Limits, MotionEvaluator, Objective, Response};
-use crate::actuators::{ActuatorKind, ActuatorSet, ActuatorsConfig};
+use crate::actuators::{
+    ActuatorKind, ActuatorSet, ActuatorsConfig, LiftConstants, LiftMode, Surface,
+};
 use crate::control::ControllerConfig;
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
@@ -128,7 +131,7 @@ pub fn design_sections(
     (a, c)
 }
 
-/// The metrics of one simulated design plus the constraint peaks.
+/// The metrics of one simulated design plus the constraint measures.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignRun {
     /// The run's metrics (as `ridecontrol run` reports them).
@@ -137,35 +140,71 @@ pub struct DesignRun {
     pub tfoil_peak_command_deg: f64,
     /// Largest |command − bias| of the trim tabs after the ramp \[deg\] (0 without tabs).
     pub tab_peak_deviation_deg: f64,
+    /// Worst T-foil: fraction of the recorded steps with `|command| > tfoil_max_deg`.
+    pub tfoil_saturation_fraction: f64,
+    /// Worst trim tab: fraction of the recorded steps with the command outside
+    /// `[0, tab_max_deg]`.
+    pub tab_saturation_fraction: f64,
+    /// Mean induced drag of the fluctuating lift of every surface \[N\]
+    /// ([`crate::design::drag::induced_drag_n`]).
+    pub induced_drag_n: f64,
     /// Steps simulated.
     pub steps: u64,
 }
 
-/// Metrics plus the per-kind command peaks (the tab's about its bias).
-struct PeakObserver {
-    metrics: MetricsAccumulator,
-    detail: SampleDetail,
-    kinds: Vec<(ActuatorKind, f64)>,
-    start_s: f64,
-    tfoil_peak: f64,
-    tab_peak: f64,
+/// Per actuator, what the design observer needs.
+struct ActuatorWatch {
+    kind: ActuatorKind,
+    bias_rad: f64,
+    /// Lift constants (the whole lift from the applied effective angle).
+    lift: LiftConstants,
+    /// `q S π e AR` of this surface (0: no induced drag).
+    induced_den: f64,
+    /// Steps beyond the limits.
+    beyond: u64,
+    /// Σ L² over the recorded steps.
+    lift_sq: f64,
 }
 
-impl Observer for PeakObserver {
+/// Metrics plus the per-kind command peaks (the tab's about its bias), the steps commanded
+/// beyond the design limits and the lift's mean square per actuator.
+struct DesignObserver {
+    metrics: MetricsAccumulator,
+    detail: SampleDetail,
+    acts: Vec<ActuatorWatch>,
+    start_s: f64,
+    /// T-foil `|δ_c| ≤` \[rad\].
+    tfoil_max_rad: f64,
+    /// Tab `0 ≤ δ_c ≤` \[rad\].
+    tab_max_rad: f64,
+    tfoil_peak: f64,
+    tab_peak: f64,
+    recorded: u64,
+}
+
+impl Observer for DesignObserver {
     fn detail(&self) -> SampleDetail {
         self.detail
     }
     fn record(&mut self, s: &Sample) -> Result<(), ObserverError> {
         self.metrics.record(s)?;
         if s.t_s >= self.start_s {
-            for (a, (kind, bias)) in s.actuators.iter().zip(&self.kinds) {
-                match kind {
+            self.recorded += 1;
+            for (a, w) in s.actuators.iter().zip(self.acts.iter_mut()) {
+                let c = a.command_rad;
+                match w.kind {
                     ActuatorKind::Tfoil => {
-                        self.tfoil_peak = self.tfoil_peak.max(a.command_rad.abs())
+                        self.tfoil_peak = self.tfoil_peak.max(c.abs());
+                        w.beyond += u64::from(c.abs() > self.tfoil_max_rad);
                     }
                     ActuatorKind::Trimtab => {
-                        self.tab_peak = self.tab_peak.max((a.command_rad - bias).abs())
+                        self.tab_peak = self.tab_peak.max((c - w.bias_rad).abs());
+                        w.beyond += u64::from(!(0.0..=self.tab_max_rad).contains(&c));
                     }
+                }
+                if w.induced_den > 0.0 {
+                    let l = w.lift.force(a.alpha_eff_rad, 0.0, LiftMode::Full).force_n;
+                    w.lift_sq += l * l;
                 }
             }
         }
@@ -192,6 +231,9 @@ pub struct TimeDomainEvaluator {
     exposure_s: f64,
     /// Only heave and pitch are needed ([`TimeDomainEvaluator::with_objectives`]).
     heave_pitch_only: bool,
+    /// Aspect ratio of one trim tab for its induced drag (the template's `aspect_ratio` or
+    /// span²/area; `None` when only its lift slope is given: no induced drag).
+    tab_aspect_ratio: Option<f64>,
 }
 
 fn prep(e: PrepareError) -> DesignError {
@@ -235,6 +277,11 @@ impl TimeDomainEvaluator {
             )
             .into());
         }
+        let tab_aspect_ratio = actuators.trimtab.as_ref().and_then(|t| {
+            t.aspect_ratio
+                .or_else(|| t.span_m.map(|s| s * s / t.area_m2))
+                .filter(|a| a.is_finite() && *a > 0.0)
+        });
         let field = run.sea.realise(run.seed, db.speed_mps);
         let (_, hull_plant, fit_report) = build_plants(&db, &run, &field).map_err(prep)?;
         let (waves, coverage) = wave_components(&db, &field);
@@ -274,6 +321,7 @@ impl TimeDomainEvaluator {
                 .and_then(|d| d.exposure_s)
                 .unwrap_or(7200.0),
             heave_pitch_only: false,
+            tab_aspect_ratio,
         })
     }
 
@@ -332,7 +380,30 @@ impl TimeDomainEvaluator {
             .map_err(|e| DesignError::Response(e.to_string()))?;
         let mut waves = self.waves.clone();
         add_orbital_forcing(&mut waves, &self.field, &actuators, rho, u);
-        let kinds = infos.iter().map(|i| (i.kind, i.limits.bias_rad)).collect();
+        let q = 0.5 * rho * u * u;
+        let acts = actuators
+            .actuators()
+            .iter()
+            .map(|a| {
+                let (area, ar) = match a.surface() {
+                    Surface::TFoil(f) => (f.area_m2, f.aspect_ratio),
+                    Surface::TrimTab(t) => (t.area_m2, self.tab_aspect_ratio.unwrap_or(0.0)),
+                };
+                let den = q * area * std::f64::consts::PI * SPAN_EFFICIENCY * ar;
+                ActuatorWatch {
+                    kind: a.info().kind,
+                    bias_rad: a.servo().limits().bias_rad,
+                    lift: a.lift_constants(rho, u),
+                    induced_den: if den > 0.0 && den.is_finite() {
+                        den
+                    } else {
+                        0.0
+                    },
+                    beyond: 0,
+                    lift_sq: 0.0,
+                }
+            })
+            .collect();
         let mut hook = ClosedLoop::new(
             actuators,
             controller,
@@ -361,25 +432,45 @@ impl TimeDomainEvaluator {
         mcfg.start_time_s = self.run.ramp_s;
         mcfg.g = self.g_m_s2;
         mcfg.exposure_s = self.exposure_s;
-        let mut obs = PeakObserver {
+        let mut obs = DesignObserver {
             metrics: MetricsAccumulator::new(mcfg),
             detail: if self.heave_pitch_only {
                 SampleDetail::HeavePitch
             } else {
                 SampleDetail::Metrics
             },
-            kinds,
+            acts,
             start_s: self.run.ramp_s,
+            tfoil_max_rad: self.limits.tfoil_max_deg.to_radians(),
+            tab_max_rad: self.limits.tab_max_deg.to_radians(),
             tfoil_peak: 0.0,
             tab_peak: 0.0,
+            recorded: 0,
         };
         let summary = sim
             .run_with(&mut hook, &mut obs)
             .map_err(|e| DesignError::Response(e.to_string()))?;
+        let n = obs.recorded.max(1) as f64;
+        let worst = |kind: ActuatorKind| {
+            obs.acts
+                .iter()
+                .filter(|a| a.kind == kind)
+                .map(|a| a.beyond as f64 / n)
+                .fold(0.0, f64::max)
+        };
+        let induced = obs
+            .acts
+            .iter()
+            .filter(|a| a.induced_den > 0.0)
+            .map(|a| a.lift_sq / n / a.induced_den)
+            .fold(0.0, |x, y| x + y);
         Ok(DesignRun {
             metrics: obs.metrics.summary(),
             tfoil_peak_command_deg: obs.tfoil_peak.to_degrees(),
             tab_peak_deviation_deg: obs.tab_peak.to_degrees(),
+            tfoil_saturation_fraction: worst(ActuatorKind::Tfoil),
+            tab_saturation_fraction: worst(ActuatorKind::Trimtab),
+            induced_drag_n: induced,
             steps: summary.steps,
         })
     }
@@ -399,6 +490,9 @@ impl MotionEvaluator for TimeDomainEvaluator {
             bow_acceleration: rich(r.metrics.accel_bow_rms_mps2),
             tfoil_peak_deg: r.tfoil_peak_command_deg,
             tab_peak_deg: r.tab_peak_deviation_deg,
+            tfoil_saturation_fraction: r.tfoil_saturation_fraction,
+            tab_saturation_fraction: r.tab_saturation_fraction,
+            induced_drag_n: r.induced_drag_n,
             msi_percent: rich(r.metrics.msi_bow_percent),
             msi_iso_percent: rich(r.metrics.msi_iso_bow_percent),
             ..Response::default()
@@ -445,6 +539,8 @@ pub enum AnyEvaluator {
     FrequencyDomain(Box<super::problem::FrequencyDomainEvaluator>),
     /// The time-domain evaluator.
     TimeDomain(Box<TimeDomainEvaluator>),
+    /// Time-domain evaluators of the conditions of an operational profile.
+    Profile(Box<super::profile::ProfileEvaluator>),
 }
 
 impl AnyEvaluator {
@@ -452,7 +548,7 @@ impl AnyEvaluator {
     pub fn choice(&self) -> EvaluatorChoice {
         match self {
             Self::FrequencyDomain(_) => EvaluatorChoice::FrequencyDomain,
-            Self::TimeDomain(_) => EvaluatorChoice::TimeDomain,
+            Self::TimeDomain(_) | Self::Profile(_) => EvaluatorChoice::TimeDomain,
         }
     }
 
@@ -461,7 +557,7 @@ impl AnyEvaluator {
     pub fn is_irregular(&self) -> bool {
         match self {
             Self::FrequencyDomain(e) => e.is_irregular(),
-            Self::TimeDomain(_) => true,
+            Self::TimeDomain(_) | Self::Profile(_) => true,
         }
     }
 }
@@ -471,30 +567,54 @@ impl MotionEvaluator for AnyEvaluator {
         match self {
             Self::FrequencyDomain(e) => e.id(),
             Self::TimeDomain(e) => e.id(),
+            Self::Profile(e) => e.id(),
         }
     }
     fn response(&self, design: &Design) -> Result<Response, DesignError> {
         match self {
             Self::FrequencyDomain(e) => e.response(design),
             Self::TimeDomain(e) => e.response(design),
+            Self::Profile(e) => e.response(design),
         }
     }
     fn database(&self) -> &HydroDatabase {
         match self {
             Self::FrequencyDomain(e) => e.database(),
             Self::TimeDomain(e) => e.database(),
+            Self::Profile(e) => e.database(),
         }
     }
     fn tab_x_m(&self) -> f64 {
         match self {
             Self::FrequencyDomain(e) => e.tab_x_m(),
             Self::TimeDomain(e) => e.tab_x_m(),
+            Self::Profile(e) => e.tab_x_m(),
         }
     }
     fn limits(&self) -> Limits {
         match self {
             Self::FrequencyDomain(e) => e.limits(),
             Self::TimeDomain(e) => e.limits(),
+            Self::Profile(e) => e.limits(),
+        }
+    }
+    fn databases(&self) -> Vec<&HydroDatabase> {
+        match self {
+            Self::Profile(e) => e.databases(),
+            _ => vec![self.database()],
+        }
+    }
+    fn condition_responses(
+        &self,
+        design: &Design,
+    ) -> Result<Vec<super::problem::ConditionResponse<'_>>, DesignError> {
+        match self {
+            Self::Profile(e) => e.condition_responses(design),
+            _ => Ok(vec![super::problem::ConditionResponse {
+                weight: 1.0,
+                response: self.response(design)?,
+                database: self.database(),
+            }]),
         }
     }
 }

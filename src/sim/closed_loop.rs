@@ -767,6 +767,9 @@ impl LoopHook for ClosedLoop {
             out.rate_rad_s = servo.rate_rad_s();
             out.at_angle_limit = servo.at_angle_limit();
             out.at_rate_limit = servo.at_rate_limit();
+            // The applied effective angle of the step (deflection + induced angle): what
+            // the loop computed the force from (a copy; the design evaluator's lift).
+            out.alpha_eff_rad = self.forces[i].alpha_eff_rad;
         }
     }
 

@@ -109,18 +109,18 @@ pub enum SampleDetail {
     /// Nothing but `step` and `t_s`.
     Step,
     /// Heave and pitch only (every rate and acceleration left 0), and per actuator the name,
-    /// command, actual angle, rate and limit flags: what a design evaluation whose objectives
+    /// command, actual angle, rate, limit flags and applied effective angle of attack: what a design evaluation whose objectives
     /// are heave and pitch reads (two plant outputs per step; the values are bitwise those of
     /// the richer levels).
     HeavePitch,
     /// Heave, pitch, their accelerations and the vertical accelerations at bow, CG and
-    /// stern (not the rates), and per actuator the name, command, actual angle, rate and
-    /// limit flags: what [`crate::metrics::MetricsAccumulator`] reads (four plant outputs per
+    /// stern (not the rates), and per actuator the name, command, actual angle, rate, limit
+    /// flags and effective angle: what [`crate::metrics::MetricsAccumulator`] reads (four plant outputs per
     /// step instead of six).
     Metrics,
     /// Also the motions (heave, pitch, their rates and accelerations, the accelerations at
-    /// bow, CG and stern) and per actuator the name, command, actual angle, rate and limit
-    /// flags.
+    /// bow, CG and stern) and per actuator the name, command, actual angle, rate, limit
+    /// flags and effective angle.
     Motion,
     /// Everything (logs, tests).
     Full,

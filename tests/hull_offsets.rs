@@ -69,6 +69,7 @@ fn wigley_as_offsets_matches_the_parametric_form() {
         mass_kg: None,
         lcg_m: None,
         kyy_m: None,
+        froude_scale: None,
     };
     let text = serde_json::to_string(&file).unwrap();
     let back: HullFile = serde_json::from_str(&text).unwrap();

@@ -30,6 +30,9 @@ pub struct CompareArgs {
     /// Print JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Report the full-size vessel's values (Froude scaling by the hull's `froude_scale`).
+    #[arg(long)]
+    pub full_scale: bool,
 }
 
 #[derive(Serialize)]
@@ -50,6 +53,7 @@ struct Row {
 #[derive(Serialize)]
 struct Table {
     scenario: String,
+    scale: &'static str,
     objectives: Vec<String>,
     rows: Vec<Row>,
 }
@@ -73,7 +77,13 @@ pub fn run(args: CompareArgs) -> CmdResult {
             }
         }
     }
-    let setup = load(&args.scenario)?;
+    let mut setup = load(&args.scenario)?;
+    if args.full_scale {
+        setup.full_scale = true;
+        setup
+            .froude_scale()
+            .map_err(super::optimize::setup_failure)?;
+    }
     let bounds = setup.bounds().map_err(super::optimize::setup_failure)?;
     let p = problem(&setup, bounds, false)?;
     let bow = setup.db.x_transom_m + setup.db.length_m;
@@ -153,6 +163,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
         .collect();
     let t = Table {
         scenario: setup.name().to_string(),
+        scale: setup.scale_name(),
         objectives: objs.clone(),
         rows,
     };
@@ -164,13 +175,14 @@ pub fn run(args: CompareArgs) -> CmdResult {
         return Ok(());
     }
     println!(
-        "{} ({})",
+        "{} ({}; {})",
         t.scenario,
         if p.evaluator().is_irregular() {
             "irregular sea: RMS, pitch in deg"
         } else {
             "regular waves: RAOs"
-        }
+        },
+        t.scale
     );
     let mut head = format!(
         "{:<34} {:>7} {:>7} {:>7}",

@@ -149,6 +149,7 @@ pub(super) fn log_run(
         force: true,
         log_every: None,
         json: false,
+        full_scale: false,
     })?;
     Ok(true)
 }
@@ -185,6 +186,10 @@ pub struct OptimizeArgs {
     /// Fly every design with the scenario's `design.controller` gains (no co-design).
     #[arg(long)]
     pub fixed_gains: bool,
+    /// Report the objectives of the full-size vessel (Froude scaling by the hull's
+    /// `froude_scale`; default `design.full_scale`).
+    #[arg(long)]
+    pub full_scale: bool,
     /// Objectives as a comma-separated list (overrides `design.objectives`), e.g.
     /// `heave,pitch` for the paper's objectives without the appendage drag.
     #[arg(long, value_name = "NAMES")]
@@ -282,7 +287,11 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     if args.threads == Some(0) {
         return Err(anyhow!("`--threads` = 0: expected ≥ 1").into());
     }
-    let setup = load(&args.scenario)?;
+    let mut setup = load(&args.scenario)?;
+    if args.full_scale {
+        setup.full_scale = true;
+        setup.froude_scale().map_err(setup_failure)?;
+    }
     let mut bounds = setup.bounds().map_err(setup_failure)?;
     if let Some(s) = &args.lt_m {
         bounds.l_t_m = pair("--lt-m", s)?;
@@ -408,7 +417,7 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         .iter()
         .map(|o| o.label(irregular).to_string())
         .collect();
-    let scale_note = "model scale (the scenario's own)";
+    let scale_note = setup.scale_name();
     let cons = problem.constraint_names();
     let front_f: Vec<Vec<f64>> = idx.iter().map(|&i| result.archive[i].f.clone()).collect();
     let pick = closest_to_utopia(&front_f);
@@ -754,8 +763,16 @@ pub(super) fn summary_table(
         ("heave RAO", "pitch RAO")
     };
     let mut text = format!(
-        "  summary per condition (model scale): {:<58} {:>12} {:>7} {:>12} {:>7} {:>10} {:>9} {:>9}\n",
-        "case", h, "red. %", p, "red. %", "drag N", "T-foil %", "tab %"
+        "  summary per condition ({}): {:<58} {:>12} {:>7} {:>12} {:>7} {:>10} {:>9} {:>9}\n",
+        setup.scale_name(),
+        "case",
+        h,
+        "red. %",
+        p,
+        "red. %",
+        "drag N",
+        "T-foil %",
+        "tab %"
     );
     let mut csv = String::from("condition,weight,case,heave,heave_reduction_percent,pitch,pitch_reduction_percent,appendage_drag_n,tfoil_saturation_percent,tab_saturation_percent\n");
     for (c, name) in names.iter().enumerate() {

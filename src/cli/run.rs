@@ -14,6 +14,7 @@ use ridecontrol::log::{
     default_log_path, DemihullSections, LogOptions, McapLogger, RunInfo, SceneGeometry, Station,
     SurfaceGeometry, CRATE_VERSION,
 };
+use ridecontrol::metrics::froude::{FroudeScale, FullScale};
 use ridecontrol::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
 use ridecontrol::scenario::load::RunOverrides;
 use ridecontrol::scenario::run::{prepare_run, PrepareError, RunSettings};
@@ -52,6 +53,10 @@ pub struct RunArgs {
     /// Print the summary as one flat JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Report the metrics of the full-size vessel by Froude scaling (needs the hull file's
+    /// `froude_scale`; the log stays at the scenario's scale).
+    #[arg(long)]
+    pub full_scale: bool,
 }
 
 /// Read the scenario file and validate its time-domain sections (with the CLI overrides).
@@ -258,7 +263,16 @@ pub fn run(args: RunArgs) -> CmdResult {
     let mut mcfg = MetricsConfig::new(run.dt_s, infos.clone());
     mcfg.start_time_s = run.ramp_s;
     mcfg.g = scenario.water.g_m_s2;
-    let mut metrics = MetricsAccumulator::new(mcfg);
+    let scale = if args.full_scale {
+        Some(full_scale_of(&scenario, path)?)
+    } else {
+        None
+    };
+    let mcfg = match &scale {
+        Some(f) => f.metrics_config(mcfg),
+        None => mcfg,
+    };
+    let mut metrics = FullScale::new(MetricsAccumulator::new(mcfg), scale);
     let loop_names: Vec<String> = hook
         .controller()
         .loops()
@@ -331,7 +345,7 @@ pub fn run(args: RunArgs) -> CmdResult {
         }
     };
     let wall = t0.elapsed().as_secs_f64();
-    let summary = metrics.summary();
+    let summary = metrics.inner.summary();
     let mut map = metrics_map(&summary);
     let steps = sim.n_steps();
     let mut log_path = None;
@@ -399,6 +413,15 @@ pub fn run(args: RunArgs) -> CmdResult {
             sim.plant().n_states(),
             wall,
         );
+        match &scale {
+            Some(f) => println!(
+                "  (metrics at full scale: Froude scale {:.4}, lengths x {:.4}, times x {:.4})",
+                f.lambda,
+                f.lambda,
+                f.time(1.0)
+            ),
+            None => println!("  (metrics at the scenario's own scale)"),
+        }
         match &log_path {
             Some(p) => println!("  log: {}", p.display()),
             None => println!("  log: none (--no-log)"),
@@ -451,4 +474,19 @@ fn print_table(
             a.angle_rms_deg
         );
     }
+}
+
+/// The Froude scale of the scenario's hull (`froude_scale` of its hull file) for
+/// `--full-scale`; bad input without one.
+pub(super) fn full_scale_of(scenario: &Scenario, path: &Path) -> Result<FroudeScale, Failure> {
+    scenario
+        .vessel
+        .froude_scale
+        .and_then(FroudeScale::new)
+        .ok_or_else(|| {
+            Failure::Input(anyhow!(
+                "`--full-scale` with `{}`: its hull has no `froude_scale` (the full-size length over the hull's, e.g. 22.05 for scenarios/hulls/wpc_model.json)",
+                path.display()
+            ))
+        })
 }

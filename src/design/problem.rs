@@ -98,6 +98,7 @@ use crate::design::stability::{
 };
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
+use crate::metrics::froude::FroudeScale;
 use crate::metrics::{gaussian_mean_abs, msi_iso, msi_ohanlon_mccauley, normal_cdf, wf_response};
 use crate::optim::{Evaluation, Problem};
 use crate::waves::Spectrum;
@@ -530,6 +531,8 @@ pub struct FrequencyDomainEvaluator {
     pub variance_covered: f64,
     /// Exposure time of the ISO MSI \[s\].
     exposure_s: f64,
+    /// Report at full scale ([`FrequencyDomainEvaluator::with_full_scale`]).
+    full_scale: Option<FroudeScale>,
 }
 
 fn lerp(a: f64, b: f64, t: f64) -> f64 {
@@ -657,7 +660,17 @@ impl FrequencyDomainEvaluator {
             amplitude_m,
             variance_covered: covered,
             exposure_s: 7200.0,
+            full_scale: None,
         })
+    }
+
+    /// Report the full-size vessel's response by Froude scaling (`None`: the database's
+    /// scale): RMS heave × λ (RAOs and angles unchanged; regular-wave accelerations per unit
+    /// amplitude / λ), both MSIs at the ship's encounter frequencies (ω_e / √λ), the ISO
+    /// exposure a full-scale time.
+    pub fn with_full_scale(mut self, scale: Option<FroudeScale>) -> Self {
+        self.full_scale = scale;
+        self
     }
 
     /// Set the exposure time of the ISO 2631 MSI (default 7200 s).
@@ -781,8 +794,11 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         } else {
             String::new()
         };
+        let full = self
+            .full_scale
+            .map_or(String::new(), |f| format!(";full_scale={}", f.lambda));
         format!(
-            "frequency-domain;{};{:?};{:?};tab_x={}{exposure}",
+            "frequency-domain;{};{:?};{:?};tab_x={}{exposure}{full}",
             self.db.vessel, self.sea, self.limits, self.tab_x_m
         )
     }
@@ -804,6 +820,8 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         let tab = (design.af_m2 > 0.0).then_some(&design.gains.tab);
         let (mut h2, mut p2, mut a2, mut df2, mut dt2) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let (mut a2w2, mut aw2) = (0.0, 0.0);
+        // The ship's frequency of a model-scale ω_e (1 without a scale).
+        let w_scale = self.full_scale.map_or(1.0, |f| f.frequency(1.0));
         // Variance of the T-foil's whole angle of attack (deflection + motion-induced).
         let mut at2 = 0.0;
         let (rho, u) = (self.db.rho_kg_m3, self.db.speed_mps);
@@ -819,7 +837,9 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             p2 += l.weight * e5.norm_sqr();
             a2 += l.weight * acc.norm_sqr();
             a2w2 += l.weight * acc.norm_sqr() * w2;
-            aw2 += l.weight * acc.norm_sqr() * wf_response(we / std::f64::consts::TAU).norm_sqr();
+            aw2 += l.weight
+                * acc.norm_sqr()
+                * wf_response(we * w_scale / std::f64::consts::TAU).norm_sqr();
             regular_we = we;
             if let Some(g) = foil {
                 let r = gains_row(g, we);
@@ -843,7 +863,11 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         let (peak, amp, msi, aw_rms) = if self.is_irregular() {
             // Gaussian: ā = √(2/π) σ_a, characteristic ω = √(m2/m0) (zero-crossing rate).
             let msi = if a2 > 0.0 {
-                msi_ohanlon_mccauley(gaussian_mean_abs(a2.sqrt()), (a2w2 / a2).sqrt(), g)
+                msi_ohanlon_mccauley(
+                    gaussian_mean_abs(a2.sqrt()),
+                    (a2w2 / a2).sqrt() * w_scale,
+                    g,
+                )
             } else {
                 0.0
             };
@@ -851,7 +875,8 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         } else {
             // A sinusoid of amplitude A: ā = 2A/π at ω_e; weighted RMS |Wf| A/√2.
             let a_amp = self.amplitude_m * a2.sqrt();
-            let msi = msi_ohanlon_mccauley(2.0 * a_amp / std::f64::consts::PI, regular_we, g);
+            let msi =
+                msi_ohanlon_mccauley(2.0 * a_amp / std::f64::consts::PI, regular_we * w_scale, g);
             (
                 1.0,
                 self.amplitude_m,
@@ -893,10 +918,15 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             let ms = k * k * df2 * amp * amp * if self.is_irregular() { 1.0 } else { 0.5 };
             induced += induced_drag_n(ms, q, s.area_m2, s.aspect_ratio);
         }
+        let (heave_scale, acc_scale) = match (&self.full_scale, self.is_irregular()) {
+            (Some(f), true) => (f.length(1.0), 1.0),
+            (Some(f), false) => (1.0, 1.0 / f.length(1.0)),
+            (None, _) => (1.0, 1.0),
+        };
         Ok(Response {
-            heave: h2.sqrt(),
+            heave: h2.sqrt() * heave_scale,
             pitch: p2.sqrt() * self.pitch_scale,
-            bow_acceleration: a2.sqrt(),
+            bow_acceleration: a2.sqrt() * acc_scale,
             tfoil_peak_deg: (peak * st).to_degrees(),
             tab_peak_deg: (peak * sf).to_degrees(),
             msi_percent: msi,

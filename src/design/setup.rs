@@ -15,6 +15,7 @@ use crate::actuators::ActuatorsConfig;
 use crate::control::ControllerConfig;
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
+use crate::metrics::froude::FroudeScale;
 use crate::scenario::load::{absolutise, runnable, LoadError, LoadedScenario};
 use crate::scenario::{Scenario, ScenarioFile};
 
@@ -68,6 +69,9 @@ pub struct DesignSetup {
     pub section: DesignSection,
     /// Its database (`design.database_file`, or built from the hull).
     pub db: HydroDatabase,
+    /// Report the objectives of the full-size vessel (Froude scaling by the hull's
+    /// `froude_scale`; default `design.full_scale`): every evaluator built here honours it.
+    pub full_scale: bool,
 }
 
 impl DesignSetup {
@@ -85,11 +89,50 @@ impl DesignSetup {
                 what: "sea, objectives, bounds".into(),
             })?;
         let db = loaded.database()?;
-        Ok(Self {
+        let full_scale = section.full_scale;
+        let setup = Self {
             loaded,
             section,
             db,
-        })
+            full_scale,
+        };
+        if full_scale {
+            setup.froude_scale()?;
+        }
+        Ok(setup)
+    }
+
+    /// The Froude scale the evaluators report at: `Some` when [`Self::full_scale`] (an
+    /// error when the hull has no `froude_scale`), else `None`.
+    pub fn froude_scale(&self) -> Result<Option<FroudeScale>, SetupError> {
+        if !self.full_scale {
+            return Ok(None);
+        }
+        match self
+            .loaded
+            .scenario
+            .vessel
+            .froude_scale
+            .and_then(FroudeScale::new)
+        {
+            Some(f) => Ok(Some(f)),
+            None => Err(self.design_err(InvalidInput::new(
+                "design.full_scale",
+                "true",
+                "a hull with a `froude_scale` (full-size length / hull length)",
+            ))),
+        }
+    }
+
+    /// "full scale" or "model scale": which scale the evaluators report at.
+    pub fn scale_name(&self) -> &'static str {
+        match self.loaded.scenario.vessel.froude_scale {
+            Some(l) if self.full_scale && l != 1.0 => "full scale (Froude scaled)",
+            Some(l) if l == 1.0 => "full scale",
+            _ if self.full_scale => "full scale",
+            Some(_) => "model scale",
+            None => "the scenario's own scale",
+        }
     }
 
     /// The scenario's name.
@@ -130,8 +173,10 @@ impl DesignSetup {
     /// The frequency-domain evaluator of the design sea (with `design.exposure_s`).
     pub fn frequency_domain_evaluator(&self) -> Result<FrequencyDomainEvaluator, SetupError> {
         let s = &self.section;
+        let scale = self.froude_scale()?;
         FrequencyDomainEvaluator::new(self.db.clone(), s.sea.clone(), s.limits, s.tab_x_m)
             .and_then(|e| e.with_exposure_s(s.exposure_s.unwrap_or(7200.0)))
+            .map(|e| e.with_full_scale(scale))
             .map_err(|e| self.design_err(e))
     }
 
@@ -321,7 +366,8 @@ impl DesignSetup {
         Ok(
             TimeDomainEvaluator::new(db, &file, &scenario, s.tab_x_m, s.limits)
                 .map_err(|e| self.design_err(e))?
-                .with_objectives(objectives),
+                .with_objectives(objectives)
+                .with_full_scale(self.froude_scale()?),
         )
     }
 

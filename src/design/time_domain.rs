@@ -48,6 +48,7 @@ use crate::actuators::{
 use crate::control::ControllerConfig;
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
+use crate::metrics::froude::{FroudeScale, FullScale};
 use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
 use crate::model::{FitReport, Plant};
 use crate::scenario::run::{
@@ -169,7 +170,7 @@ struct ActuatorWatch {
 /// Metrics plus the per-kind command peaks (the tab's about its bias), the steps commanded
 /// beyond the design limits and the lift's mean square per actuator.
 struct DesignObserver {
-    metrics: MetricsAccumulator,
+    metrics: FullScale<MetricsAccumulator>,
     detail: SampleDetail,
     acts: Vec<ActuatorWatch>,
     start_s: f64,
@@ -234,6 +235,8 @@ pub struct TimeDomainEvaluator {
     /// Aspect ratio of one trim tab for its induced drag (the template's `aspect_ratio` or
     /// span²/area; `None` when only its lift slope is given: no induced drag).
     tab_aspect_ratio: Option<f64>,
+    /// Metrics of the full-size vessel ([`TimeDomainEvaluator::with_full_scale`]).
+    full_scale: Option<FroudeScale>,
 }
 
 fn prep(e: PrepareError) -> DesignError {
@@ -322,6 +325,7 @@ impl TimeDomainEvaluator {
                 .unwrap_or(7200.0),
             heave_pitch_only: false,
             tab_aspect_ratio,
+            full_scale: None,
         })
     }
 
@@ -338,6 +342,18 @@ impl TimeDomainEvaluator {
                 Objective::Heave | Objective::Pitch | Objective::AppendageDrag
             )
         });
+        self
+    }
+
+    /// Report the motions and comfort of the full-size vessel: the run's samples Froude
+    /// scaled by `scale` before the metrics ([`crate::metrics::froude`]; heave × λ, MSI at the
+    /// ship's frequencies, ISO MSI with the Wf weighting at full scale; angles, saturation
+    /// and the appendage drag unchanged). Part of the id.
+    pub fn with_full_scale(mut self, scale: Option<FroudeScale>) -> Self {
+        if let Some(f) = &scale {
+            self.id.push_str(&format!(";full_scale={}", f.lambda));
+        }
+        self.full_scale = scale;
         self
     }
 
@@ -432,8 +448,12 @@ impl TimeDomainEvaluator {
         mcfg.start_time_s = self.run.ramp_s;
         mcfg.g = self.g_m_s2;
         mcfg.exposure_s = self.exposure_s;
+        let mcfg = match &self.full_scale {
+            Some(f) => f.metrics_config(mcfg),
+            None => mcfg,
+        };
         let mut obs = DesignObserver {
-            metrics: MetricsAccumulator::new(mcfg),
+            metrics: FullScale::new(MetricsAccumulator::new(mcfg), self.full_scale),
             detail: if self.heave_pitch_only {
                 SampleDetail::HeavePitch
             } else {
@@ -465,7 +485,7 @@ impl TimeDomainEvaluator {
             .map(|a| a.lift_sq / n / a.induced_den)
             .fold(0.0, |x, y| x + y);
         Ok(DesignRun {
-            metrics: obs.metrics.summary(),
+            metrics: obs.metrics.inner.summary(),
             tfoil_peak_command_deg: obs.tfoil_peak.to_degrees(),
             tab_peak_deviation_deg: obs.tab_peak.to_degrees(),
             tfoil_saturation_fraction: worst(ActuatorKind::Tfoil),

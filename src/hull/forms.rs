@@ -39,6 +39,11 @@ pub struct HullFile {
     /// Pitch radius of gyration about the LCG \[m\] (default 0.25 L).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kyy_m: Option<f64>,
+    /// Froude scale λ of this hull: the full-size vessel's length over this hull's (1 for a
+    /// full-scale hull; absent: unknown). Lets `--full-scale` report the metrics of the
+    /// full-size vessel ([`crate::metrics::froude`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub froude_scale: Option<f64>,
 }
 
 /// Wigley hull (Journée 1992): half breadth

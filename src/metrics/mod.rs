@@ -44,6 +44,7 @@
 //! 3. M. Abramowitz, I. A. Stegun, *Handbook of Mathematical Functions* (1964), Eq. 7.1.26.
 
 mod comfort;
+pub mod froude;
 
 use comfort::WfFilterLanes;
 pub use comfort::{

@@ -235,6 +235,9 @@ pub struct Vessel {
     pub kyy_m: f64,
     /// Hydrostatics in the scenario's water.
     pub hydrostatics: Hydrostatics,
+    /// Froude scale λ of the hull (full-size length / this hull's; the hull file's
+    /// `froude_scale`), `None` when unknown.
+    pub froude_scale: Option<f64>,
 }
 
 /// Validated water properties.
@@ -347,7 +350,11 @@ impl Scenario {
             })?,
             None => hull_from_file(hf, None).map_err(wrap)?,
         };
-        for (name, val) in [("mass_kg", hf.mass_kg), ("kyy_m", hf.kyy_m)] {
+        for (name, val) in [
+            ("mass_kg", hf.mass_kg),
+            ("kyy_m", hf.kyy_m),
+            ("froude_scale", hf.froude_scale),
+        ] {
             if let Some(x) = val {
                 positive(name, x).map_err(wrap)?;
             }
@@ -424,6 +431,7 @@ impl Scenario {
                 lcg_m: lcg,
                 kyy_m: kyy,
                 hydrostatics: hs,
+                froude_scale: hf.froude_scale,
             },
             speed_mps: speed,
             heading_rad: heading,

@@ -109,14 +109,18 @@ fn tight_angle_limit_binds_during_tuning() {
     )
     .unwrap();
     let r = tune(&p, &start, &DesignBounds::default(), 300).unwrap();
-    let resp = p.evaluator();
     let (after, _) = p.evaluate_design(&r.after).unwrap();
-    let _ = resp;
+    // The constraint is the fraction of the time beyond the limit (≤ the 0.3 % tolerance):
+    // for a sinusoid of amplitude A, (2/π) acos(1°/A) ≤ tol, i.e. A ≤ 1°/cos(π tol/2).
+    let tol = limits.saturation_tolerance;
+    assert!(after.tfoil_saturation_fraction <= tol * (1.0 + 1e-9));
+    let a_max = 1.0 / (std::f64::consts::FRAC_PI_2 * tol).cos();
     assert!(
-        after.tfoil_peak_deg <= 1.0 + 1e-9,
-        "T-foil peak {}°",
+        after.tfoil_peak_deg <= a_max + 1e-9,
+        "T-foil peak {}° (limit 1°, amplitude allowed by the tolerance {a_max}°)",
         after.tfoil_peak_deg
     );
+    assert!(after.tfoil_peak_deg > 0.9, "the limit binds");
     assert!(r.after_j < r.before_j);
 }
 

@@ -753,8 +753,18 @@ pub(super) fn summary_table(
         ("recommended", *design),
     ];
     let mut evals = Vec::new();
-    for (_, d) in &cases {
-        evals.push(problem.evaluate_conditions(d).map_err(Failure::runtime)?);
+    let mut failed = Vec::new();
+    for (name, d) in &cases {
+        match problem.evaluate_conditions(d) {
+            Ok(e) => evals.push(e),
+            Err(e) => failed.push(format!("  {name}: evaluation failed ({e})\n")),
+        }
+    }
+    if evals.len() < cases.len() {
+        return Ok(SummaryTable {
+            text: failed.concat(),
+            csv: String::new(),
+        });
     }
     let irregular = problem.evaluator().is_irregular();
     let (h, p) = if irregular {

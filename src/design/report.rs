@@ -49,6 +49,10 @@ pub fn closest_to_utopia(front: &[Vec<f64>]) -> Option<usize> {
 fn range(v: impl Iterator<Item = f64> + Clone) -> std::ops::Range<f64> {
     let lo = v.clone().fold(f64::INFINITY, f64::min);
     let hi = v.fold(f64::NEG_INFINITY, f64::max);
+    if !(lo.is_finite() && hi.is_finite()) {
+        // Nothing to show (no feasible point): a unit range.
+        return 0.0..1.0;
+    }
     let pad = if hi > lo {
         0.05 * (hi - lo)
     } else {

@@ -12,6 +12,14 @@
 //! (30 states) and every metric (`*_fluid_memory_all_metrics`), and one design with a
 //! one-step run (the per-design set-up: plant terms, matrix exponential, wave-bank solves,
 //! controller).
+//!
+//! The bundled defaults (`design_paper/*`): the problem `ridecontrol optimize
+//! scenarios/paper_case_irregular.json` solves, built by `DesignSetup::design_problem` (co-design
+//! of the gains within their physical bounds, objectives heave, pitch and appendage drag with the
+//! induced drag from the simulated lift, saturation-time constraints), 20 random points of its
+//! box evaluated serially (`25,000 designs on 2 cores` = 12,500 × the time per design); and the
+//! 6-condition operational profile `scenarios/wpc_profile_ss456.json` (fluid-memory plant, six
+//! databases built once), 2 points.
 
 mod common;
 
@@ -150,5 +158,50 @@ fn bench_time_domain(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, bench_time_domain);
+fn bench_paper_defaults(c: &mut Criterion) {
+    use ridecontrol::design::setup::{DesignOptions, DesignSetup};
+    use ridecontrol::scenario::load::LoadedScenario;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let setup = |name: &str| {
+        DesignSetup::new(LoadedScenario::from_path(&root.join(name)).expect("scenario"))
+            .expect("setup")
+    };
+    let paper = setup("paper_case_irregular.json");
+    let p = paper
+        .design_problem(&DesignOptions::default())
+        .expect("problem");
+    let mut rng = Rng::new(11);
+    let xs: Vec<Vec<f64>> = (0..20)
+        .map(|_| {
+            p.bounds()
+                .iter()
+                .map(|&(lo, hi)| lo + (hi - lo) * rng.uniform())
+                .collect()
+        })
+        .collect();
+    let profile = setup("wpc_profile_ss456.json");
+    let pp = profile
+        .design_problem(&DesignOptions::default())
+        .expect("profile problem");
+    let mut g = c.benchmark_group("design_paper");
+    g.sample_size(10);
+    g.bench_function("20_designs_600s_serial_bundled_defaults", |b| {
+        b.iter(|| {
+            for x in &xs {
+                // A design that the physics rejects (diverged run) is part of a search too.
+                let _ = black_box(p.evaluate(x));
+            }
+        })
+    });
+    g.bench_function("2_designs_profile_6_conditions_serial", |b| {
+        b.iter(|| {
+            for x in &xs[..2] {
+                let _ = black_box(pp.evaluate(x));
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_time_domain, bench_paper_defaults);
 criterion_main!(benches);

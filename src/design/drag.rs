@@ -194,7 +194,7 @@ mod tests {
             induced_drag_n(lift * lift, q, s, ar),
             max_relative = 1e-14
         );
-        assert_eq!(induced_drag_n(0.0, q, s, ar), 0.0);
+        assert_eq!(induced_drag_n(0.0, q, s, ar).to_bits(), 0.0f64.to_bits());
     }
 
     #[test]

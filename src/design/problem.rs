@@ -41,51 +41,40 @@
 //! ## Constraints (all `g ≤ 0`, each of order one)
 //!
 //! - every Routh-Hurwitz condition of [`crate::design::analyse`] (A and B frozen at the
-//!   self-consistent pitch frequency): `g = −value / |value of the naked hull|`;
-//! - T-foil angle `|δ_T| ≤ δ_T,max` (15°): `g = δ̂_T/δ_T,max − 1`;
-//! - trim tab `0 ≤ δ_F ≤ δ_F,max` (15°) about the bias `δ_F,0` (default mid-range, 7.5°):
-//!   `g = δ̂_F / min(δ_F,0, δ_F,max − δ_F,0) − 1`,
+//!   self-consistent pitch frequency): `g = −value / |value of the naked hull|`, in every
+//!   operating condition (each on its own database);
+//! - the angle limits of the paper, T-foil `|δ_T| ≤ δ_T,max` (15°) and trim tab
+//!   `0 ≤ δ_F ≤ δ_F,max` (15°, feedback about the bias `δ_F,0`, default 7.5°), measured as
+//!   the **fraction of the time the surface is commanded beyond them** (worst surface of each
+//!   kind): `g = fraction / tolerance − 1` with the tolerance
+//!   [`Limits::saturation_tolerance`] (default 0.3 %, the 3σ servo sizing rule of
+//!   timedomain.md §2.2). The time-domain evaluator counts the simulated commands; this one
+//!   takes the Gaussian exceedance of the command spectrum `2(1 − Φ(δ_max/σ_δ))` (tab: both
+//!   stops about the bias), in regular waves the fraction of a period a sinusoid spends
+//!   beyond the limit, `acos(δ_max/δ̂)/π` per stop. The peak command (`k σ`, `k` =
+//!   [`Limits::peak_factor`], in irregular seas; the amplitude in regular waves) is reported
+//!   in [`Response`] and `pareto.csv`.
 //!
-//! with the peak `δ̂ = k σ_δ` (`k` = [`Limits::peak_factor`], 3.7 by default: the expected maximum over a 600 s run) in irregular seas
-//! and the amplitude `|δ/ζ_a| ζ_a` in regular waves.
+//! ## Where the optimum sits, and why
 //!
-//! ## Findings: where the optimum sits, and why
+//! With fixed gains and heave and pitch only (`optimize --fixed-gains --objectives
+//! heave,pitch`) every Pareto set collapses towards the largest, furthest-forward foils the
+//! box allows: at fixed gains a larger foil gives more force with a smaller deflection (the
+//! commanded angle is the gain times the motion, and the motion falls as the foil grows), no
+//! constraint is active (the irregular case: T-foil peak 1.7° against 15°) and nothing costs
+//! area. Three changes make the designs a choice:
 //!
-//! On the paper's cases (strip-theory WPC, `scenarios/paper_case*.json`, gains 0.2 s on the
-//! T-foil and −0.1 s on the tabs, NSGA-II pop 40 × 60 generations) the Pareto sets lie on the
-//! bounds: case 1 (regular, λ/L = 1, ζa 0.02 m) has l_T = 2.0 m and A_F = 0.08 m² at their
-//! upper bounds and A_T spread over 0.022-0.080 m² by a real heave-pitch conflict (a larger
-//! bow foil with pitch-rate feedback lowers the pitch RAO, 0.35 → 0.20, and raises the heave
-//! RAO, 0.51 → 0.56); the irregular case collapses to the corner (2 m, 0.08 m², 0.08 m²).
-//! The paper's case-1 ranges (l_T 1.573-1.752 m, A_T 0.0364-0.0454 m², A_F 0.0211-0.0254
-//! m²) are not reproduced. The reasons, quantitatively:
+//! - **co-design with physical gain bounds** ([`crate::design::setup::DesignSetup::gain_bounds`]):
+//!   the gains may grow until the commanded angles reach the limits, so the saturation
+//!   constraints bind and a small foil with a high gain competes with a large foil with a low
+//!   one;
+//! - **the appendage drag** ([`crate::design::drag`], with the induced drag of the fluctuating
+//!   lift): size and how hard the surfaces are driven cost resistance;
+//! - **the saturation constraints measured on the commands** rather than on a fixed peak factor.
 //!
-//! - the stability constraints are never active inside the box: the passive static boundary
-//!   is at l_T·A_T ≈ 0.89 m³ (case 1) against 0.16 m³ at the box corner (module docs of
-//!   [`crate::design::stability`]); rate feedback of the sign that damps does not move `e`;
-//! - the angle constraints are not active either, and cannot be made so by area: the commanded
-//!   deflection `δ = −k·(ξ̇5, η̇3)` is the gain times the motion, and the motion falls as the
-//!   foil grows (`K_L ∝ A`), so at fixed gains a larger foil gives more force with a smaller
-//!   deflection. Case 1: the T-foil peak is 0.6-1.0° on the whole Pareto set (g ≈ −0.95 of
-//!   the 15° limit); irregular case, 3.7σ peak 2.1° (g = −0.86). Only the gains and the sea
-//!   (the regular-wave amplitude, which the paper does not give) drive the angles: tuning the
-//!   gains (`tune`, `compare`) drives them to their bounds (1.0) with the reference layout
-//!   still 32 % inside the limits (g = −0.32);
-//! - nothing else in the problem costs area (no drag, weight, cavitation or ventilation
-//!   model), so the designs move to the largest foils and tabs the bounds allow.
-//!
-//! An interior optimum like the paper's needs a price on area or an active boundary: a drag
-//! or size objective, gains scaled as `1/A` (the same commanded force per unit of motion, so
-//! that the angles grow as the foil shrinks), or a larger design wave for the angle limits.
-//!
-//! The `appendage_drag` objective ([`crate::design::drag`]: friction, form and tab-deflection
-//! drag at the design speed) is such a price. Case 1 with objectives heave, pitch and
-//! appendage drag (FD evaluator, pop 50 × 200 generations, seed 1): the Pareto set spans the
-//! whole area box (A_T and A_F 0.01-0.08 m², drag 3.0-21.7 N, pitch RAO 0.20-0.54) with
-//! l_T 1.93-2.0 m, and the recommended design (closest to the utopia point) is l_T 2.0 m,
-//! A_T 0.033 m², A_F 0.033 m²: areas of the paper's order (A_T 0.0364-0.0454, A_F
-//! 0.0211-0.0254 m²), l_T still at its bound because nothing in the problem costs distance
-//! from the LCG.
+//! Stability: the passive static boundary is at l_T·A_T ≈ 0.89 m³ against 0.16 m³ at the
+//! box corner (module docs of [`crate::design::stability`]); rate feedback of the sign that
+//! damps does not move `e`, so the Routh-Hurwitz constraints stay inactive inside the box.
 //!
 //! ## References
 //!
@@ -893,7 +882,7 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             (lim.tab_max_deg - lim.tab_bias_deg).to_radians(),
         );
         let beyond = |spread: f64, limit: f64| -> f64 {
-            if !(spread > 0.0) {
+            if spread.is_nan() || spread <= 0.0 {
                 return 0.0;
             }
             if self.is_irregular() {

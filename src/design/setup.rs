@@ -126,12 +126,20 @@ impl DesignSetup {
 
     /// "full scale" or "model scale": which scale the evaluators report at.
     pub fn scale_name(&self) -> &'static str {
-        match self.loaded.scenario.vessel.froude_scale {
-            Some(l) if self.full_scale && l != 1.0 => "full scale (Froude scaled)",
-            Some(l) if l == 1.0 => "full scale",
-            _ if self.full_scale => "full scale",
-            Some(_) => "model scale",
-            None => "the scenario's own scale",
+        let full_hull = self
+            .loaded
+            .scenario
+            .vessel
+            .froude_scale
+            .is_some_and(|l| (l - 1.0).abs() < 1e-12);
+        if full_hull {
+            "full scale"
+        } else if self.full_scale {
+            "full scale (Froude scaled)"
+        } else if self.loaded.scenario.vessel.froude_scale.is_some() {
+            "model scale"
+        } else {
+            "the scenario's own scale"
         }
     }
 

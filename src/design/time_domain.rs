@@ -33,12 +33,16 @@
 //! ## Objectives and constraints
 //!
 //! [`Response`]: heave RMS \[m\], pitch RMS \[deg\], bow vertical acceleration RMS \[m/s²\]
-//! from the simulated record after the ramp; the constraint peaks are the largest commanded
-//! angles of the run: T-foil `max |δ_c|`, trim tab `max |δ_c − δ_bias|` (so
-//! [`crate::design::RideControlProblem`]'s `g = peak/limit − 1` is the excess over the angle
-//! limit, normalised by it, measured on the commands). The Routh-Hurwitz constraints are
-//! computed by the problem as for every evaluator. The full [`Metrics`] (MSI, limit
-//! fractions, ...) of a design come from [`TimeDomainEvaluator::simulate`].
+//! from the simulated record after the ramp; for the angle constraints, per kind of surface
+//! (worst surface), the fraction of the recorded steps *commanded* beyond the design limits
+//! (T-foil `|δ_c| > tfoil_max_deg`, tab `δ_c` outside `[0, tab_max_deg]`) and the peaks
+//! (T-foil `max |δ_c|`, tab `max |δ_c − δ_bias|`); for the appendage drag, the mean induced
+//! drag of every surface's lift, `mean(L²)/(q S π e AR)` ([`crate::design::drag`]), the lift
+//! `L` formed each step from the applied effective angle of attack with the surface's lift
+//! constants (the whole lift the log records). The Routh-Hurwitz constraints are computed by
+//! the problem as for every evaluator. The full [`Metrics`] (MSI, limit fractions, ...) of a
+//! design come from [`TimeDomainEvaluator::simulate`]; with
+//! [`TimeDomainEvaluator::with_full_scale`] they are those of the full-size vessel.
 
 use super::drag::SPAN_EFFICIENCY;
 use super::problem::{Design, DesignError, Limits, MotionEvaluator, Objective, Response};

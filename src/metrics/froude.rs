@@ -186,14 +186,18 @@ mod tests {
 
     #[test]
     fn froude_laws_known_answers() {
+        // λ = 25: √λ = 5 exactly, so every law is exact in floating point.
         let f = FroudeScale::new(25.0).unwrap();
-        assert_eq!(f.time(2.0), 10.0);
-        assert_eq!(f.length(0.1), 2.5);
-        assert_eq!(f.acceleration(1.5), 1.5);
-        assert_eq!(f.velocity(2.0), 10.0);
-        assert_eq!(f.frequency(5.0), 1.0);
-        assert_eq!(f.angular_rate(0.5), 0.1);
-        assert_eq!(f.force(1.0), 15625.0);
+        let same = |a: f64, b: f64| assert_eq!(a.to_bits(), b.to_bits(), "{a} vs {b}");
+        same(f.time(2.0), 10.0);
+        same(f.length(0.1), 2.5);
+        same(f.acceleration(1.5), 1.5);
+        same(f.velocity(2.0), 10.0);
+        same(f.frequency(5.0), 1.0);
+        same(f.angular_rate(0.5), 0.1);
+        same(f.angular_acceleration(2.5), 0.1);
+        same(f.force(1.0), 15625.0);
+        same(f.moment(1.0), 390625.0);
         assert!(FroudeScale::new(0.0).is_none());
         assert!(FroudeScale::new(f64::NAN).is_none());
     }

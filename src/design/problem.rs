@@ -41,62 +41,54 @@
 //! ## Constraints (all `g ≤ 0`, each of order one)
 //!
 //! - every Routh-Hurwitz condition of [`crate::design::analyse`] (A and B frozen at the
-//!   self-consistent pitch frequency): `g = −value / |value of the naked hull|`;
-//! - T-foil angle `|δ_T| ≤ δ_T,max` (15°): `g = δ̂_T/δ_T,max − 1`;
-//! - trim tab `0 ≤ δ_F ≤ δ_F,max` (15°) about the bias `δ_F,0` (default mid-range, 7.5°):
-//!   `g = δ̂_F / min(δ_F,0, δ_F,max − δ_F,0) − 1`,
+//!   self-consistent pitch frequency): `g = −value / |value of the naked hull|`, in every
+//!   operating condition (each on its own database);
+//! - the angle limits of the paper, T-foil `|δ_T| ≤ δ_T,max` (15°) and trim tab
+//!   `0 ≤ δ_F ≤ δ_F,max` (15°, feedback about the bias `δ_F,0`, default 7.5°), measured as
+//!   the **fraction of the time the surface is commanded beyond them** (worst surface of each
+//!   kind): `g = fraction / tolerance − 1` with the tolerance
+//!   [`Limits::saturation_tolerance`] (default 0.3 %, the 3σ servo sizing rule of
+//!   timedomain.md §2.2). The time-domain evaluator counts the simulated commands; this one
+//!   takes the Gaussian exceedance of the command spectrum `2(1 − Φ(δ_max/σ_δ))` (tab: both
+//!   stops about the bias), in regular waves the fraction of a period a sinusoid spends
+//!   beyond the limit, `acos(δ_max/δ̂)/π` per stop. The peak command (`k σ`, `k` =
+//!   [`Limits::peak_factor`], in irregular seas; the amplitude in regular waves) is reported
+//!   in [`Response`] and `pareto.csv`.
 //!
-//! with the peak `δ̂ = k σ_δ` (`k` = [`Limits::peak_factor`], 3.7 by default: the expected maximum over a 600 s run) in irregular seas
-//! and the amplitude `|δ/ζ_a| ζ_a` in regular waves.
+//! ## Where the optimum sits, and why
 //!
-//! ## Findings: where the optimum sits, and why
+//! With fixed gains and heave and pitch only (`optimize --fixed-gains --objectives
+//! heave,pitch`) every Pareto set collapses towards the largest, furthest-forward foils the
+//! box allows: at fixed gains a larger foil gives more force with a smaller deflection (the
+//! commanded angle is the gain times the motion, and the motion falls as the foil grows), no
+//! constraint is active (the irregular case: T-foil peak 1.7° against 15°) and nothing costs
+//! area. Three changes make the designs a choice:
 //!
-//! On the paper's cases (strip-theory WPC, `scenarios/paper_case*.json`, gains 0.2 s on the
-//! T-foil and −0.1 s on the tabs, NSGA-II pop 40 × 60 generations) the Pareto sets lie on the
-//! bounds: case 1 (regular, λ/L = 1, ζa 0.02 m) has l_T = 2.0 m and A_F = 0.08 m² at their
-//! upper bounds and A_T spread over 0.022-0.080 m² by a real heave-pitch conflict (a larger
-//! bow foil with pitch-rate feedback lowers the pitch RAO, 0.35 → 0.20, and raises the heave
-//! RAO, 0.51 → 0.56); the irregular case collapses to the corner (2 m, 0.08 m², 0.08 m²).
-//! The paper's case-1 ranges (l_T 1.573-1.752 m, A_T 0.0364-0.0454 m², A_F 0.0211-0.0254
-//! m²) are not reproduced. The reasons, quantitatively:
+//! - **co-design with physical gain bounds** ([`crate::design::setup::DesignSetup::gain_bounds`]):
+//!   the gains may grow until the commanded angles reach the limits, so the saturation
+//!   constraints bind and a small foil with a high gain competes with a large foil with a low
+//!   one;
+//! - **the appendage drag** ([`crate::design::drag`], with the induced drag of the fluctuating
+//!   lift): size and how hard the surfaces are driven cost resistance;
+//! - **the saturation constraints measured on the commands** rather than on a fixed peak factor.
 //!
-//! - the stability constraints are never active inside the box: the passive static boundary
-//!   is at l_T·A_T ≈ 0.89 m³ (case 1) against 0.16 m³ at the box corner (module docs of
-//!   [`crate::design::stability`]); rate feedback of the sign that damps does not move `e`;
-//! - the angle constraints are not active either, and cannot be made so by area: the commanded
-//!   deflection `δ = −k·(ξ̇5, η̇3)` is the gain times the motion, and the motion falls as the
-//!   foil grows (`K_L ∝ A`), so at fixed gains a larger foil gives more force with a smaller
-//!   deflection. Case 1: the T-foil peak is 0.6-1.0° on the whole Pareto set (g ≈ −0.95 of
-//!   the 15° limit); irregular case, 3.7σ peak 2.1° (g = −0.86). Only the gains and the sea
-//!   (the regular-wave amplitude, which the paper does not give) drive the angles: tuning the
-//!   gains (`tune`, `compare`) drives them to their bounds (1.0) with the reference layout
-//!   still 32 % inside the limits (g = −0.32);
-//! - nothing else in the problem costs area (no drag, weight, cavitation or ventilation
-//!   model), so the designs move to the largest foils and tabs the bounds allow.
-//!
-//! An interior optimum like the paper's needs a price on area or an active boundary: a drag
-//! or size objective, gains scaled as `1/A` (the same commanded force per unit of motion, so
-//! that the angles grow as the foil shrinks), or a larger design wave for the angle limits.
-//!
-//! The `appendage_drag` objective ([`crate::design::drag`]: friction, form and tab-deflection
-//! drag at the design speed) is such a price. Case 1 with objectives heave, pitch and
-//! appendage drag (FD evaluator, pop 50 × 200 generations, seed 1): the Pareto set spans the
-//! whole area box (A_T and A_F 0.01-0.08 m², drag 3.0-21.7 N, pitch RAO 0.20-0.54) with
-//! l_T 1.93-2.0 m, and the recommended design (closest to the utopia point) is l_T 2.0 m,
-//! A_T 0.033 m², A_F 0.033 m²: areas of the paper's order (A_T 0.0364-0.0454, A_F
-//! 0.0211-0.0254 m²), l_T still at its bound because nothing in the problem costs distance
-//! from the LCG.
+//! Stability: the passive static boundary is at l_T·A_T ≈ 0.89 m³ against 0.16 m³ at the
+//! box corner (module docs of [`crate::design::stability`]); rate feedback of the sign that
+//! damps does not move `e`, so the Routh-Hurwitz constraints stay inactive inside the box.
 //!
 //! ## References
 //!
 //! 1. Q. Zhu, Y. Ma, "A design of T-foil and trim tab for fast catamaran based on NSGA-II",
 //!    *Journal of Hydrodynamics* 32 (2020).
 
-use crate::design::drag::DragModel;
-use crate::design::stability::{analyse, FeedbackGains, FreezeFrequency, LiftingSurface};
+use crate::design::drag::{induced_drag_n, DragModel};
+use crate::design::stability::{
+    analyse, FeedbackGains, FreezeFrequency, LiftingSurface, SurfaceKind,
+};
 use crate::error::InvalidInput;
 use crate::hydro::HydroDatabase;
-use crate::metrics::{gaussian_mean_abs, msi_iso, msi_ohanlon_mccauley, wf_response};
+use crate::metrics::froude::FroudeScale;
+use crate::metrics::{gaussian_mean_abs, msi_iso, msi_ohanlon_mccauley, normal_cdf, wf_response};
 use crate::optim::{Evaluation, Problem};
 use crate::waves::Spectrum;
 use nalgebra::Matrix2;
@@ -173,6 +165,11 @@ pub struct Limits {
     pub tab_bias_deg: f64,
     /// Peak factor `k` of the peak estimate `k σ` in irregular seas.
     pub peak_factor: f64,
+    /// Tolerated fraction of the time a surface may be *commanded* beyond its angle limits
+    /// (the angle constraints are `fraction / tolerance − 1 ≤ 0`); default 0.003, the
+    /// 3σ sizing rule of ride-control servos (a Gaussian command with `3σ = limit` is beyond
+    /// it 0.27 % of the time, timedomain.md §2.2).
+    pub saturation_tolerance: f64,
 }
 
 impl Default for Limits {
@@ -185,6 +182,7 @@ impl Default for Limits {
             // run at ~0.8 s encounter period): √(2 ln 750) ≈ 3.6; with 3 the time-domain
             // run of a tuned design exceeded the 15° T-foil limit (16.4°).
             peak_factor: 3.7,
+            saturation_tolerance: 0.003,
         }
     }
 }
@@ -201,6 +199,14 @@ impl Limits {
             if !(v.is_finite() && v > 0.0) {
                 return Err(InvalidInput::new(name, v, "a finite number > 0"));
             }
+        }
+        let tol = self.saturation_tolerance;
+        if !(tol > 0.0 && tol < 1.0) {
+            return Err(InvalidInput::new(
+                "design.limits.saturation_tolerance",
+                tol,
+                "a fraction of the time in (0, 1)",
+            ));
         }
         if !(self.tab_bias_deg > 0.0 && self.tab_bias_deg < self.tab_max_deg) {
             return Err(InvalidInput::new(
@@ -352,6 +358,22 @@ impl Objective {
         }
     }
 
+    /// Axis label with the quantity and its unit: RMS values in an irregular sea, RAOs in
+    /// regular waves (`irregular` false).
+    pub fn label(&self, irregular: bool) -> &'static str {
+        match (self, irregular) {
+            (Self::Heave, true) => "heave RMS [m]",
+            (Self::Heave, false) => "heave RAO |η3|/ζa [-]",
+            (Self::Pitch, true) => "pitch RMS [deg]",
+            (Self::Pitch, false) => "pitch RAO |η5|/(kζa) [-]",
+            (Self::BowAcceleration, true) => "bow vertical acceleration RMS [m/s²]",
+            (Self::BowAcceleration, false) => "bow vertical acceleration per ζa [1/s²]",
+            (Self::Msi, _) => "MSI at the bow, O'Hanlon-McCauley 2 h [%]",
+            (Self::MsiIso, _) => "MSI at the bow, ISO 2631-1 [%]",
+            (Self::AppendageDrag, _) => "appendage drag [N]",
+        }
+    }
+
     /// Short name.
     pub fn name(&self) -> &'static str {
         match self {
@@ -385,11 +407,23 @@ pub struct Response {
     /// ISO 2631-1 MSI at the bow over the exposure time \[%\].
     #[serde(default)]
     pub msi_iso_percent: f64,
-    /// Appendage drag of the design's foils and tabs at the design speed \[N\]
-    /// ([`crate::design::drag`]; filled by [`RideControlProblem::evaluate_design`], not by
-    /// the evaluators).
+    /// Appendage drag of the design's foils and tabs at the design speed \[N\]: the static
+    /// part of [`crate::design::drag`] (filled by [`RideControlProblem::evaluate_design`])
+    /// plus [`Response::induced_drag_n`].
     #[serde(default)]
     pub appendage_drag_n: f64,
+    /// Mean induced drag of the fluctuating lift of the foils and tabs \[N\] (filled by the
+    /// evaluators that know the lift history: the time-domain one and, from the spectral
+    /// lift variance, the frequency-domain one; [`crate::design::drag`]).
+    #[serde(default)]
+    pub induced_drag_n: f64,
+    /// Fraction of the time the T-foil is commanded beyond `|δ| ≤ tfoil_max_deg` (worst
+    /// T-foil; the frequency-domain evaluator: the Gaussian exceedance probability).
+    #[serde(default)]
+    pub tfoil_saturation_fraction: f64,
+    /// Fraction of the time the trim tab is commanded outside `0 ≤ δ ≤ tab_max_deg`.
+    #[serde(default)]
+    pub tab_saturation_fraction: f64,
 }
 
 impl Response {
@@ -418,6 +452,33 @@ pub trait MotionEvaluator: Sync {
     fn tab_x_m(&self) -> f64;
     /// The angle limits the constraints are measured against.
     fn limits(&self) -> Limits;
+    /// The databases of the operating conditions, in order (default: the one database).
+    fn databases(&self) -> Vec<&HydroDatabase> {
+        vec![self.database()]
+    }
+    /// The response of `design` in every operating condition, in the order of
+    /// [`Self::databases`] (default: the one condition, weight 1).
+    fn condition_responses(
+        &self,
+        design: &Design,
+    ) -> Result<Vec<ConditionResponse<'_>>, DesignError> {
+        Ok(vec![ConditionResponse {
+            weight: 1.0,
+            response: self.response(design)?,
+            database: self.database(),
+        }])
+    }
+}
+
+/// The response of a design in one operating condition.
+#[derive(Debug, Clone)]
+pub struct ConditionResponse<'a> {
+    /// The condition's weight (> 0).
+    pub weight: f64,
+    /// The response.
+    pub response: Response,
+    /// The condition's database (its speed and heading).
+    pub database: &'a HydroDatabase,
 }
 
 /// The lifting surfaces of a design (areas of 0 are left out).
@@ -459,6 +520,8 @@ pub struct FrequencyDomainEvaluator {
     pub variance_covered: f64,
     /// Exposure time of the ISO MSI \[s\].
     exposure_s: f64,
+    /// Report at full scale ([`FrequencyDomainEvaluator::with_full_scale`]).
+    full_scale: Option<FroudeScale>,
 }
 
 fn lerp(a: f64, b: f64, t: f64) -> f64 {
@@ -586,7 +649,17 @@ impl FrequencyDomainEvaluator {
             amplitude_m,
             variance_covered: covered,
             exposure_s: 7200.0,
+            full_scale: None,
         })
+    }
+
+    /// Report the full-size vessel's response by Froude scaling (`None`: the database's
+    /// scale): RMS heave × λ (RAOs and angles unchanged; regular-wave accelerations per unit
+    /// amplitude / λ), both MSIs at the ship's encounter frequencies (ω_e / √λ), the ISO
+    /// exposure a full-scale time.
+    pub fn with_full_scale(mut self, scale: Option<FroudeScale>) -> Self {
+        self.full_scale = scale;
+        self
     }
 
     /// Set the exposure time of the ISO 2631 MSI (default 7200 s).
@@ -660,6 +733,23 @@ impl FrequencyDomainEvaluator {
         Ok(())
     }
 
+    /// RMS of the heave velocity \[m/s\] and of the pitch rate \[rad/s\] of `design` in
+    /// the sea (a regular wave: the RMS of the sinusoid, amplitude/√2): the feedback
+    /// signals of the rate gains, for the physical gain bounds.
+    pub fn rate_rms(&self, design: &Design) -> Result<(f64, f64), DesignError> {
+        let (mut v2, mut q2) = (0.0, 0.0);
+        self.solve(design, |l, e3, e5| {
+            v2 += l.weight * e3.norm_sqr() * l.omega_e * l.omega_e;
+            q2 += l.weight * e5.norm_sqr() * l.omega_e * l.omega_e;
+        })?;
+        let s = if self.is_irregular() {
+            1.0
+        } else {
+            self.amplitude_m / std::f64::consts::SQRT_2
+        };
+        Ok((s * v2.sqrt(), s * q2.sqrt()))
+    }
+
     /// The sea.
     pub fn sea(&self) -> &SeaSpec {
         &self.sea
@@ -693,8 +783,11 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         } else {
             String::new()
         };
+        let full = self
+            .full_scale
+            .map_or(String::new(), |f| format!(";full_scale={}", f.lambda));
         format!(
-            "frequency-domain;{};{:?};{:?};tab_x={}{exposure}",
+            "frequency-domain;{};{:?};{:?};tab_x={}{exposure}{full}",
             self.db.vessel, self.sea, self.limits, self.tab_x_m
         )
     }
@@ -716,6 +809,14 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         let tab = (design.af_m2 > 0.0).then_some(&design.gains.tab);
         let (mut h2, mut p2, mut a2, mut df2, mut dt2) = (0.0, 0.0, 0.0, 0.0, 0.0);
         let (mut a2w2, mut aw2) = (0.0, 0.0);
+        // The ship's frequency of a model-scale ω_e (1 without a scale).
+        let w_scale = self.full_scale.map_or(1.0, |f| f.frequency(1.0));
+        // Variance of the T-foil's whole angle of attack (deflection + motion-induced).
+        let mut at2 = 0.0;
+        let (rho, u) = (self.db.rho_kg_m3, self.db.speed_mps);
+        let surf = surfaces(design, self.tab_x_m)?;
+        let foil_surface = surf.iter().find(|s| s.kind == SurfaceKind::TFoil);
+        let tab_surface = surf.iter().find(|s| s.kind == SurfaceKind::TrimTab);
         let mut regular_we = 0.0;
         self.solve(design, |l, e3, e5| {
             let we = l.omega_e;
@@ -725,11 +826,22 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
             p2 += l.weight * e5.norm_sqr();
             a2 += l.weight * acc.norm_sqr();
             a2w2 += l.weight * acc.norm_sqr() * w2;
-            aw2 += l.weight * acc.norm_sqr() * wf_response(we / std::f64::consts::TAU).norm_sqr();
+            aw2 += l.weight
+                * acc.norm_sqr()
+                * wf_response(we * w_scale / std::f64::consts::TAU).norm_sqr();
             regular_we = we;
             if let Some(g) = foil {
                 let r = gains_row(g, we);
-                dt2 += l.weight * (r[0] * e3 + r[1] * e5).norm_sqr();
+                let delta = r[0] * e3 + r[1] * e5;
+                dt2 += l.weight * delta.norm_sqr();
+                if let Some(s) = foil_surface.filter(|s| s.motion_induced && u > 0.0) {
+                    // α_ind = −η5 + (−η̇3 + x η̇5)/U (η5 bow down), as the time-domain lift.
+                    let iw = Complex64::new(0.0, we);
+                    let induced = -e5 + (-iw * e3 + iw * e5 * s.x_m) / u;
+                    at2 += l.weight * (delta + induced).norm_sqr();
+                } else {
+                    at2 += l.weight * delta.norm_sqr();
+                }
             }
             if let Some(g) = tab {
                 let r = gains_row(g, we);
@@ -740,7 +852,11 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         let (peak, amp, msi, aw_rms) = if self.is_irregular() {
             // Gaussian: ā = √(2/π) σ_a, characteristic ω = √(m2/m0) (zero-crossing rate).
             let msi = if a2 > 0.0 {
-                msi_ohanlon_mccauley(gaussian_mean_abs(a2.sqrt()), (a2w2 / a2).sqrt(), g)
+                msi_ohanlon_mccauley(
+                    gaussian_mean_abs(a2.sqrt()),
+                    (a2w2 / a2).sqrt() * w_scale,
+                    g,
+                )
             } else {
                 0.0
             };
@@ -748,7 +864,8 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         } else {
             // A sinusoid of amplitude A: ā = 2A/π at ω_e; weighted RMS |Wf| A/√2.
             let a_amp = self.amplitude_m * a2.sqrt();
-            let msi = msi_ohanlon_mccauley(2.0 * a_amp / std::f64::consts::PI, regular_we, g);
+            let msi =
+                msi_ohanlon_mccauley(2.0 * a_amp / std::f64::consts::PI, regular_we * w_scale, g);
             (
                 1.0,
                 self.amplitude_m,
@@ -756,14 +873,56 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
                 self.amplitude_m * aw2.sqrt() / std::f64::consts::SQRT_2,
             )
         };
+        // Saturation: the Gaussian exceedance probability of the command's spread in an
+        // irregular sea, the fraction of a period beyond the limit for a sinusoid.
+        let lim = &self.limits;
+        let (tf_max, tab_lo, tab_hi) = (
+            lim.tfoil_max_deg.to_radians(),
+            lim.tab_bias_deg.to_radians(),
+            (lim.tab_max_deg - lim.tab_bias_deg).to_radians(),
+        );
+        let beyond = |spread: f64, limit: f64| -> f64 {
+            if spread.is_nan() || spread <= 0.0 {
+                return 0.0;
+            }
+            if self.is_irregular() {
+                1.0 - normal_cdf(limit / spread)
+            } else if spread > limit {
+                (limit / spread).acos() / std::f64::consts::PI
+            } else {
+                0.0
+            }
+        };
+        let (st, sf) = (amp * dt2.sqrt(), amp * df2.sqrt());
+        // Mean square lift = K² × variance of the angle (mean zero about the bias).
+        let q = 0.5 * rho * u * u;
+        let mut induced = 0.0;
+        if let Some(s) = foil_surface {
+            let k = s.lift_per_rad_n(rho, u);
+            let ms = k * k * at2 * amp * amp * if self.is_irregular() { 1.0 } else { 0.5 };
+            induced += induced_drag_n(ms, q, s.area_m2, s.aspect_ratio);
+        }
+        if let Some(s) = tab_surface {
+            let k = s.lift_per_rad_n(rho, u);
+            let ms = k * k * df2 * amp * amp * if self.is_irregular() { 1.0 } else { 0.5 };
+            induced += induced_drag_n(ms, q, s.area_m2, s.aspect_ratio);
+        }
+        let (heave_scale, acc_scale) = match (&self.full_scale, self.is_irregular()) {
+            (Some(f), true) => (f.length(1.0), 1.0),
+            (Some(f), false) => (1.0, 1.0 / f.length(1.0)),
+            (None, _) => (1.0, 1.0),
+        };
         Ok(Response {
-            heave: h2.sqrt(),
+            heave: h2.sqrt() * heave_scale,
             pitch: p2.sqrt() * self.pitch_scale,
-            bow_acceleration: a2.sqrt(),
-            tfoil_peak_deg: (peak * amp * dt2.sqrt()).to_degrees(),
-            tab_peak_deg: (peak * amp * df2.sqrt()).to_degrees(),
+            bow_acceleration: a2.sqrt() * acc_scale,
+            tfoil_peak_deg: (peak * st).to_degrees(),
+            tab_peak_deg: (peak * sf).to_degrees(),
             msi_percent: msi,
             msi_iso_percent: msi_iso(aw_rms * self.exposure_s.sqrt()),
+            induced_drag_n: induced,
+            tfoil_saturation_fraction: 2.0 * beyond(st, tf_max),
+            tab_saturation_fraction: beyond(sf, tab_lo) + beyond(sf, tab_hi),
             ..Response::default()
         })
     }
@@ -837,6 +996,35 @@ impl DesignBounds {
     }
 }
 
+/// How the objectives of several operating conditions are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// The weighted mean `Σ w_c f_c / Σ w_c` (the expected value over the operational
+    /// profile).
+    #[default]
+    Mean,
+    /// The worst condition `max_c f_c` (weights ignored).
+    Worst,
+}
+
+impl Aggregate {
+    /// Combine per-condition values `(weight, value)` (in the conditions' order).
+    pub fn combine(self, values: &[(f64, f64)]) -> f64 {
+        match self {
+            Aggregate::Mean => {
+                let (mut num, mut den) = (0.0, 0.0);
+                for &(w, f) in values {
+                    num += w * f;
+                    den += w;
+                }
+                num / den
+            }
+            Aggregate::Worst => values.iter().map(|v| v.1).fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
 /// The ride-control design problem for the optimiser.
 pub struct RideControlProblem<E: MotionEvaluator> {
     evaluator: E,
@@ -844,12 +1032,25 @@ pub struct RideControlProblem<E: MotionEvaluator> {
     bounds: DesignBounds,
     base_gains: ControllerGains,
     co_design: bool,
-    /// |value| of each Routh-Hurwitz condition for the naked hull (normalisation).
-    rh_scale: Vec<f64>,
+    /// Per condition: |value| of each Routh-Hurwitz condition for the naked hull
+    /// (normalisation).
+    rh_scale: Vec<Vec<f64>>,
     /// Names of the Routh-Hurwitz conditions.
     rh_names: Vec<String>,
     id_extra: String,
     drag: DragModel,
+    aggregate: Aggregate,
+}
+
+/// The evaluation of one design in one operating condition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionEvaluation {
+    /// The condition's weight.
+    pub weight: f64,
+    /// Its response (with the appendage drag at its speed).
+    pub response: Response,
+    /// Its objectives and constraints.
+    pub evaluation: Evaluation,
 }
 
 impl<E: MotionEvaluator> RideControlProblem<E> {
@@ -869,20 +1070,26 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
                 InvalidInput::new("design.objectives", "[]", "at least one objective").into(),
             );
         }
-        let naked = analyse(db, &[], FreezeFrequency::default())
-            .map_err(|e| DesignError::Stability(e.to_string()))?;
-        let rh_scale = naked
-            .routh_hurwitz
-            .iter()
-            .map(|c| {
-                if c.value.abs() > 0.0 {
-                    c.value.abs()
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        let rh_names = naked.routh_hurwitz.iter().map(|c| c.name.clone()).collect();
+        let mut rh_scale = Vec::new();
+        let mut rh_names = Vec::new();
+        for db in evaluator.databases() {
+            let naked = analyse(db, &[], FreezeFrequency::default())
+                .map_err(|e| DesignError::Stability(e.to_string()))?;
+            rh_scale.push(
+                naked
+                    .routh_hurwitz
+                    .iter()
+                    .map(|c| {
+                        if c.value.abs() > 0.0 {
+                            c.value.abs()
+                        } else {
+                            1.0
+                        }
+                    })
+                    .collect(),
+            );
+            rh_names = naked.routh_hurwitz.iter().map(|c| c.name.clone()).collect();
+        }
         let id_extra = format!("{objectives:?};{bounds:?};{base_gains:?};co_design={co_design}");
         Ok(Self {
             evaluator,
@@ -894,6 +1101,7 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
             rh_names,
             id_extra,
             drag: DragModel::default(),
+            aggregate: Aggregate::Mean,
         })
     }
 
@@ -908,6 +1116,17 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         self
     }
 
+    /// Combine the conditions of an operational profile by `aggregate` (default
+    /// [`Aggregate::Mean`]; part of the id when not the default). Constraints always take
+    /// the worst condition: they must hold in every one.
+    pub fn with_aggregate(mut self, aggregate: Aggregate) -> Self {
+        if aggregate != Aggregate::Mean {
+            self.id_extra.push_str(&format!(";aggregate={aggregate:?}"));
+        }
+        self.aggregate = aggregate;
+        self
+    }
+
     /// The evaluator.
     pub fn evaluator(&self) -> &E {
         &self.evaluator
@@ -916,6 +1135,21 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
     /// The objectives.
     pub fn objectives(&self) -> &[Objective] {
         &self.objectives
+    }
+
+    /// The decision-variable bounds.
+    pub fn design_bounds(&self) -> &DesignBounds {
+        &self.bounds
+    }
+
+    /// Whether the gains are decision variables.
+    pub fn co_design(&self) -> bool {
+        self.co_design
+    }
+
+    /// How the conditions are combined.
+    pub fn aggregate(&self) -> Aggregate {
+        self.aggregate
     }
 
     /// Names of the decision variables.
@@ -930,15 +1164,17 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         v
     }
 
-    /// Names of the constraints.
+    /// Names of the constraints: the Routh-Hurwitz conditions, then `tfoil_saturation` and
+    /// `tab_saturation` (fraction of the time commanded beyond the angle limits over the
+    /// tolerance, minus 1).
     pub fn constraint_names(&self) -> Vec<String> {
         let mut v: Vec<String> = self
             .rh_names
             .iter()
             .map(|n| format!("routh_hurwitz_{n}"))
             .collect();
-        v.push("tfoil_angle".into());
-        v.push("tab_angle".into());
+        v.push("tfoil_saturation".into());
+        v.push("tab_saturation".into());
         v
     }
 
@@ -957,37 +1193,113 @@ impl<E: MotionEvaluator> RideControlProblem<E> {
         }
     }
 
-    /// Objectives and constraints of a design (also the naked hull or any fixed design).
-    pub fn evaluate_design(&self, d: &Design) -> Result<(Response, Evaluation), DesignError> {
-        let mut r = self.evaluator.response(d)?;
-        let db = self.evaluator.database();
+    /// The objectives and constraints of design `d` in every condition of the evaluator
+    /// (one for a single-condition evaluator), each condition's appendage drag at its speed
+    /// and its stability constraints on its database.
+    pub fn evaluate_conditions(&self, d: &Design) -> Result<Vec<ConditionEvaluation>, DesignError> {
+        let conditions = self.evaluator.condition_responses(d)?;
         let surf = surfaces(d, self.evaluator.tab_x_m())?;
         let lim = self.evaluator.limits();
-        r.appendage_drag_n = self.drag.appendage_drag_n(
-            &surf,
-            db.rho_kg_m3,
-            db.speed_mps,
-            lim.tab_bias_deg.to_radians(),
-        );
-        let report = analyse(db, &surf, FreezeFrequency::default())
-            .map_err(|e| DesignError::Stability(e.to_string()))?;
-        let mut g: Vec<f64> = report
-            .routh_hurwitz
-            .iter()
-            .zip(&self.rh_scale)
-            .map(|(c, s)| -c.value / s)
+        let tol = lim.saturation_tolerance;
+        let mut out = Vec::with_capacity(conditions.len());
+        for (c, cond) in conditions.into_iter().enumerate() {
+            let mut r = cond.response;
+            let db = cond.database;
+            r.appendage_drag_n = self.drag.appendage_drag_n(
+                &surf,
+                db.rho_kg_m3,
+                db.speed_mps,
+                lim.tab_bias_deg.to_radians(),
+            ) + r.induced_drag_n;
+            let report = analyse(db, &surf, FreezeFrequency::default())
+                .map_err(|e| DesignError::Stability(e.to_string()))?;
+            let scale = &self.rh_scale[c.min(self.rh_scale.len() - 1)];
+            let mut g: Vec<f64> = report
+                .routh_hurwitz
+                .iter()
+                .zip(scale)
+                .map(|(c, s)| -c.value / s)
+                .collect();
+            g.resize(scale.len(), 1.0);
+            g.push(r.tfoil_saturation_fraction / tol - 1.0);
+            g.push(r.tab_saturation_fraction / tol - 1.0);
+            let f = self.objectives.iter().map(|&o| r.objective(o)).collect();
+            out.push(ConditionEvaluation {
+                weight: cond.weight,
+                response: r,
+                evaluation: Evaluation {
+                    objectives: f,
+                    constraints: g,
+                },
+            });
+        }
+        Ok(out)
+    }
+
+    /// Combine per-condition evaluations: objectives by the problem's [`Aggregate`], every
+    /// constraint by its worst condition, and the response's fields by the weighted mean
+    /// (the saturation fractions and angle peaks by their worst condition).
+    pub fn combine(&self, conditions: &[ConditionEvaluation]) -> (Response, Evaluation) {
+        if conditions.len() == 1 {
+            let c = &conditions[0];
+            return (c.response, c.evaluation.clone());
+        }
+        let agg = |get: &dyn Fn(&ConditionEvaluation) -> f64| -> f64 {
+            let v: Vec<(f64, f64)> = conditions.iter().map(|c| (c.weight, get(c))).collect();
+            self.aggregate.combine(&v)
+        };
+        let mean = |get: &dyn Fn(&Response) -> f64| -> f64 {
+            let v: Vec<(f64, f64)> = conditions
+                .iter()
+                .map(|c| (c.weight, get(&c.response)))
+                .collect();
+            Aggregate::Mean.combine(&v)
+        };
+        let worst = |get: &dyn Fn(&Response) -> f64| -> f64 {
+            conditions
+                .iter()
+                .map(|c| get(&c.response))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let n_f = self.objectives.len();
+        let n_g = conditions[0].evaluation.constraints.len();
+        let objectives = (0..n_f)
+            .map(|k| agg(&|c| c.evaluation.objectives[k]))
             .collect();
-        g.resize(self.rh_scale.len(), 1.0);
-        g.push(r.tfoil_peak_deg / lim.tfoil_max_deg - 1.0);
-        g.push(r.tab_peak_deg / lim.tab_bias_deg.min(lim.tab_max_deg - lim.tab_bias_deg) - 1.0);
-        let f = self.objectives.iter().map(|&o| r.objective(o)).collect();
-        Ok((
+        let constraints = (0..n_g)
+            .map(|k| {
+                conditions
+                    .iter()
+                    .map(|c| c.evaluation.constraints[k])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let r = Response {
+            heave: mean(&|r| r.heave),
+            pitch: mean(&|r| r.pitch),
+            bow_acceleration: mean(&|r| r.bow_acceleration),
+            tfoil_peak_deg: worst(&|r| r.tfoil_peak_deg),
+            tab_peak_deg: worst(&|r| r.tab_peak_deg),
+            msi_percent: mean(&|r| r.msi_percent),
+            msi_iso_percent: mean(&|r| r.msi_iso_percent),
+            appendage_drag_n: mean(&|r| r.appendage_drag_n),
+            induced_drag_n: mean(&|r| r.induced_drag_n),
+            tfoil_saturation_fraction: worst(&|r| r.tfoil_saturation_fraction),
+            tab_saturation_fraction: worst(&|r| r.tab_saturation_fraction),
+        };
+        (
             r,
             Evaluation {
-                objectives: f,
-                constraints: g,
+                objectives,
+                constraints,
             },
-        ))
+        )
+    }
+
+    /// Objectives and constraints of a design (also the naked hull or any fixed design):
+    /// [`Self::evaluate_conditions`] combined by [`Self::combine`].
+    pub fn evaluate_design(&self, d: &Design) -> Result<(Response, Evaluation), DesignError> {
+        Ok(self.combine(&self.evaluate_conditions(d)?))
     }
 }
 
@@ -1016,7 +1328,7 @@ impl<E: MotionEvaluator> Problem for RideControlProblem<E> {
     }
 
     fn num_constraints(&self) -> usize {
-        self.rh_scale.len() + 2
+        self.rh_names.len() + 2
     }
 
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, DesignError> {

@@ -17,16 +17,15 @@ use super::io::{write_atomic, write_json};
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
-use ridecontrol::design::report::{closest_to_utopia, design_space_svg, pareto_set, pareto_svg};
+use ridecontrol::design::report::study_outputs;
 use ridecontrol::design::setup::{DesignSetup, SetupError};
 use ridecontrol::design::{
     AnyEvaluator, Design, DesignBounds, EvaluatorChoice, FrequencyDomainEvaluator,
     RideControlProblem,
 };
 use ridecontrol::hydro::HydroDatabase;
-use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction, Problem, Record};
+use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction};
 use ridecontrol::scenario::ScenarioFile;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// A scenario with its `design` section and database.
@@ -207,60 +206,6 @@ fn pair(flag: &str, s: &str) -> anyhow::Result<(f64, f64)> {
     }
 }
 
-#[derive(Serialize)]
-struct ParetoPoint {
-    x: Vec<f64>,
-    f: Vec<f64>,
-    g: Vec<f64>,
-    archive_index: usize,
-}
-
-#[derive(Serialize)]
-struct ParetoFile {
-    scenario: String,
-    evaluator: &'static str,
-    seed: u64,
-    pop: usize,
-    generations: usize,
-    evaluations: usize,
-    variables: Vec<String>,
-    objectives: Vec<String>,
-    constraints: Vec<String>,
-    recommended: Option<usize>,
-    recommendation_rule: &'static str,
-    points: Vec<ParetoPoint>,
-}
-
-fn csv_rows(names: (&[String], &[String], &[String]), rows: &[(&Record, usize)]) -> String {
-    let mut s = String::from("archive_index,");
-    let head: Vec<String> = names
-        .0
-        .iter()
-        .chain(names.1)
-        .chain(names.2)
-        .cloned()
-        .collect();
-    s.push_str(&head.join(","));
-    s.push_str(",cv,status\n");
-    for (r, i) in rows {
-        let vals: Vec<String> =
-            r.x.iter()
-                .chain(&r.f)
-                .chain(&r.g)
-                .map(|v| format!("{v:e}"))
-                .collect();
-        let pad = names.2.len().saturating_sub(r.g.len());
-        s.push_str(&format!(
-            "{i},{}{},{:e},{:?}\n",
-            vals.join(","),
-            ",".repeat(pad),
-            r.cv,
-            r.status
-        ));
-    }
-    s
-}
-
 /// Run the command.
 pub fn run(args: OptimizeArgs) -> CmdResult {
     if args.threads == Some(0) {
@@ -357,81 +302,26 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         return Ok(());
     }
 
-    let idx = pareto_set(&result.archive);
-    let vars = problem.variable_names();
-    let objs: Vec<String> = problem
-        .objectives()
-        .iter()
-        .map(|o| o.name().to_string())
-        .collect();
-    let cons = problem.constraint_names();
-    let front_f: Vec<Vec<f64>> = idx.iter().map(|&i| result.archive[i].f.clone()).collect();
-    let pick = closest_to_utopia(&front_f);
-    let file = ParetoFile {
-        scenario: setup.name().to_string(),
-        evaluator: problem.evaluator().choice().name(),
-        seed: config.seed,
-        pop: config.pop_size,
-        generations: result.generations,
-        evaluations: result.evaluations,
-        variables: vars.clone(),
-        objectives: objs.clone(),
-        constraints: cons.clone(),
-        recommended: pick,
-        recommendation_rule:
-            "closest to the utopia point, objectives normalised to [0,1] over the Pareto set",
-        points: idx
-            .iter()
-            .map(|&i| ParetoPoint {
-                x: result.archive[i].x.clone(),
-                f: result.archive[i].f.clone(),
-                g: result.archive[i].g.clone(),
-                archive_index: i,
-            })
-            .collect(),
-    };
+    let out = study_outputs(
+        setup.name(),
+        problem.evaluator().choice().name(),
+        &problem,
+        &config,
+        &result,
+    )
+    .map_err(|e| Failure::runtime(anyhow!(e)))?;
+    let (idx, pick) = (&out.pareto_indices, out.recommended);
+    let vars = &out.pareto.variables;
+    let objs = &out.pareto.objectives;
     let d = &args.out_dir;
-    write_json(&d.join("pareto.json"), &file).map_err(Failure::runtime)?;
-    let rows: Vec<(&Record, usize)> = idx.iter().map(|&i| (&result.archive[i], i)).collect();
-    write_atomic(
-        &d.join("pareto.csv"),
-        csv_rows((&vars, &objs, &cons), &rows).as_bytes(),
-    )
-    .map_err(Failure::runtime)?;
-    let all: Vec<(&Record, usize)> = result
-        .archive
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (r, i))
-        .collect();
-    write_atomic(
-        &d.join("archive.csv"),
-        csv_rows((&vars, &objs, &cons), &all).as_bytes(),
-    )
-    .map_err(Failure::runtime)?;
-    if objs.len() >= 2 {
-        let feas: Vec<&Record> = result
-            .archive
-            .iter()
-            .filter(|r| r.cv <= 0.0 && r.f.len() >= 2)
-            .collect();
-        let cloud: Vec<(f64, f64)> = feas.iter().map(|r| (r.f[0], r.f[1])).collect();
-        let fr: Vec<(f64, f64)> = front_f.iter().map(|f| (f[0], f[1])).collect();
-        let p = pick.map(|k| fr[k]);
-        let svg = pareto_svg((&objs[0], &objs[1]), &cloud, &fr, p)
-            .map_err(|e| Failure::runtime(anyhow!(e)))?;
-        write_atomic(&d.join("pareto.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
-        let c3: Vec<[f64; 3]> = feas.iter().map(|r| [r.x[0], r.x[1], r.x[2]]).collect();
-        let f3: Vec<[f64; 3]> = idx
-            .iter()
-            .map(|&i| {
-                let x = &result.archive[i].x;
-                [x[0], x[1], x[2]]
-            })
-            .collect();
-        let svg = design_space_svg(&c3, &f3, pick.map(|k| f3[k]))
-            .map_err(|e| Failure::runtime(anyhow!(e)))?;
-        write_atomic(&d.join("design_space.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
+    write_json(&d.join("pareto.json"), &out.pareto).map_err(Failure::runtime)?;
+    write_atomic(&d.join("pareto.csv"), out.pareto_csv.as_bytes()).map_err(Failure::runtime)?;
+    write_atomic(&d.join("archive.csv"), out.archive_csv.as_bytes()).map_err(Failure::runtime)?;
+    if let Some((objective_space, design_space)) = &out.figures {
+        write_atomic(&d.join("pareto.svg"), objective_space.as_bytes())
+            .map_err(Failure::runtime)?;
+        write_atomic(&d.join("design_space.svg"), design_space.as_bytes())
+            .map_err(Failure::runtime)?;
     }
     println!(
         "optimize {}: {} generations x {} = {} evaluations ({} cached), Pareto set {} points, {:.2} s ({:.0} designs/s)",
@@ -477,6 +367,5 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     } else {
         println!("  no feasible design found");
     }
-    let _ = problem.num_constraints();
     Ok(())
 }

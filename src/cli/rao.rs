@@ -10,7 +10,10 @@ use super::io::{check_overwrite, write_atomic};
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
-use ridecontrol::hydro::{build_database_at, omega_from_encounter, raos, FrankSections, RaoPoint};
+use ridecontrol::hydro::{
+    build_database_at, omega_from_encounter, omega_from_wavelength_ratio, raos, FrankSections,
+    RaoPoint,
+};
 use std::path::PathBuf;
 
 /// Output format.
@@ -126,7 +129,7 @@ pub fn run(args: RaoArgs) -> CmdResult {
         (
             Axis::Lambda,
             r.iter()
-                .map(|r| (2.0 * std::f64::consts::PI * g / (r * l)).sqrt())
+                .map(|&r| omega_from_wavelength_ratio(r, l, g))
                 .collect(),
         )
     };

@@ -6,24 +6,20 @@
 //! Exit codes: 2 for bad input (nothing written), 1 when the run diverges (the log is closed
 //! with the failure recorded).
 
-use super::hydro::{compute, load};
+use super::hydro::load;
 use super::{CmdResult, Failure};
 use anyhow::anyhow;
-use ridecontrol::hull::Hull;
-use ridecontrol::log::{
-    default_log_path, DemihullSections, LogOptions, McapLogger, RunInfo, SceneGeometry, Station,
-    SurfaceGeometry, CRATE_VERSION,
-};
-use ridecontrol::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
+use ridecontrol::log::default_log_path;
+use ridecontrol::metrics::Metrics;
 use ridecontrol::scenario::load::RunOverrides;
-use ridecontrol::scenario::run::{prepare_run, PrepareError, RunSettings};
-use ridecontrol::scenario::{Scenario, ScenarioFile};
-use ridecontrol::sim::{
-    Observer, ObserverError, Sample, SampleDetail, SimError, Simulation, Stepper, Tee,
+use ridecontrol::scenario::run::RunSettings;
+use ridecontrol::scenario::session::{
+    failure_message, metrics_map, summary_json, ScenarioRun, SessionError,
 };
-use std::collections::BTreeMap;
+use ridecontrol::scenario::Scenario;
+use ridecontrol::sim::{Observer, ObserverError, Sample, SampleDetail, Tee};
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Arguments of `run`.
@@ -54,97 +50,17 @@ pub struct RunArgs {
     pub json: bool,
 }
 
-/// Read the scenario file and validate its time-domain sections (with the CLI overrides).
-pub fn load_run(
-    path: &Path,
-    duration_s: Option<f64>,
-    seed: Option<u64>,
-    log_every: Option<u64>,
-) -> anyhow::Result<(String, ScenarioFile, Scenario, RunSettings)> {
-    let loaded = load(path)?;
-    let run = loaded.run_settings(&RunOverrides {
-        duration_s,
-        seed,
-        log_every,
-    })?;
-    Ok((loaded.text, loaded.file, loaded.scenario, run))
-}
-
-/// Map a preparation error: invalid input or a refused step is bad input, a failed plant fit
-/// a runtime failure.
-fn prep_failure(e: PrepareError, path: &Path) -> Failure {
-    match e {
-        PrepareError::Model(m) => Failure::runtime(anyhow!(
-            "building the plant of `{}` failed: {m}",
-            path.display()
-        )),
-        other => Failure::Input(anyhow!("invalid `{}`: {other}", path.display())),
+/// A set-up error as the command's failure: bad input (exit 2) or a failed computation (1).
+fn session_failure(e: SessionError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.into())
+    } else {
+        Failure::Runtime(e.into())
     }
 }
 
-/// The scene the log draws: hull sections (origin at the LCG) and one plate per actuator.
-pub fn scene_geometry(hull: &Hull, lcg_m: f64, run: &RunSettings) -> SceneGeometry {
-    let draught = hull.draught_m();
-    let deck = draught.max(1e-3);
-    let segs = 8;
-    let stations: Vec<Station> = hull
-        .stations(31, segs)
-        .into_iter()
-        .filter(|s| s.half.len() == segs + 1)
-        .map(|s| {
-            let mut pts: Vec<(f64, f64)> = s.half.iter().map(|p| (p[0].max(0.0), p[1])).collect();
-            let y_top = pts.last().map_or(0.0, |p| p.0);
-            pts.push((y_top, deck));
-            Station {
-                x_m: s.x_m - lcg_m,
-                points_yz_m: pts,
-            }
-        })
-        .collect();
-    let demihulls = hull
-        .centres_m()
-        .into_iter()
-        .map(|y| DemihullSections {
-            y_m: y,
-            stations: stations.clone(),
-        })
-        .collect();
-    let surfaces = run
-        .actuators
-        .actuators()
-        .iter()
-        .map(|a| {
-            use ridecontrol::actuators::Surface;
-            let (z, chord, span, off) = match a.surface() {
-                Surface::TFoil(f) => (-f.depth_m.max(draught), f.chord_m(), f.span_m(), 0.0),
-                Surface::TrimTab(t) => {
-                    let span = (2.0 * t.area_m2).sqrt();
-                    let chord = t.area_m2 / span;
-                    (-0.8 * draught, chord, span, -0.5 * chord)
-                }
-            };
-            SurfaceGeometry {
-                name: a.name().to_string(),
-                x_m: a.x_m(),
-                y_m: a.y_m(),
-                z_m: z,
-                chord_m: chord,
-                span_m: span,
-                thickness_m: 0.05 * chord,
-                chord_offset_m: off,
-            }
-        })
-        .collect();
-    SceneGeometry {
-        demihulls,
-        deck_z_m: deck,
-        surfaces,
-        bow_x_m: run.bow_x_m,
-        stern_x_m: run.stern_x_m,
-    }
-}
-
-fn git_commit() -> Option<String> {
+/// Git commit of the working directory, when it is a repository (for the log's metadata).
+pub(super) fn git_commit() -> Option<String> {
     let out = std::process::Command::new("git")
         .args(["rev-parse", "HEAD"])
         .stderr(std::process::Stdio::null())
@@ -155,40 +71,6 @@ fn git_commit() -> Option<String> {
     }
     let s = String::from_utf8(out.stdout).ok()?.trim().to_string();
     (!s.is_empty()).then_some(s)
-}
-
-/// Flat numeric metrics (per-actuator entries as `<name>.<field>`).
-pub fn metrics_map(m: &Metrics) -> BTreeMap<String, f64> {
-    let mut out = BTreeMap::new();
-    if let Ok(serde_json::Value::Object(obj)) = serde_json::to_value(m) {
-        for (k, v) in obj {
-            match v {
-                serde_json::Value::Number(n) => {
-                    if let Some(x) = n.as_f64() {
-                        out.insert(k, x);
-                    }
-                }
-                serde_json::Value::Array(items) => {
-                    for it in items {
-                        if let serde_json::Value::Object(a) = it {
-                            let name = a
-                                .get("name")
-                                .and_then(|n| n.as_str())
-                                .unwrap_or("actuator")
-                                .to_string();
-                            for (f, val) in a {
-                                if let Some(x) = val.as_f64() {
-                                    out.insert(format!("{name}.{f}"), x);
-                                }
-                            }
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
-    }
-    out
 }
 
 /// Shows an indicatif bar on stderr once the run has taken more than ~1 s (terminal only).
@@ -238,68 +120,38 @@ impl Observer for Progress {
 /// Run `run`.
 pub fn run(args: RunArgs) -> CmdResult {
     let path = &args.scenario;
-    let (text, file, scenario, run) = load_run(path, args.duration_s, args.seed, args.log_every)?;
-    let db = compute(&scenario)?;
+    let loaded = load(path)?;
+    let overrides = RunOverrides {
+        duration_s: args.duration_s,
+        seed: args.seed,
+        log_every: args.log_every,
+    };
     let log_on = !args.no_log;
-    let prepared = prepare_run(&db, &run, None, log_on).map_err(|e| prep_failure(e, path))?;
-    let mut hook = prepared.hook;
-    let mut sim = Simulation::new(prepared.plant, &prepared.waves, prepared.sim)
-        .map_err(|e| anyhow!("invalid `{}`: {e}", path.display()))?;
-    if prepared.coverage.variance_fraction_outside > 0.0 {
-        eprintln!(
-            "warning: {} wave component(s) above and {} below the database's frequency range \
-             ({:.2} % of the wave variance); extend `hydro.omega_min_rad_s`/`omega_max_rad_s`",
-            prepared.coverage.above,
-            prepared.coverage.below,
-            100.0 * prepared.coverage.variance_fraction_outside
-        );
+    let prepared = ScenarioRun::new(loaded, &overrides, log_on).map_err(session_failure)?;
+    if let Some(w) = prepared.coverage_warning() {
+        eprintln!("warning: {w}");
     }
-    let infos = run.actuators.infos();
-    let mut mcfg = MetricsConfig::new(run.dt_s, infos.clone());
-    mcfg.start_time_s = run.ramp_s;
-    mcfg.g = scenario.water.g_m_s2;
-    let mut metrics = MetricsAccumulator::new(mcfg);
-    let loop_names: Vec<String> = hook
-        .controller()
-        .loops()
-        .iter()
-        .map(|l| l.name.clone())
-        .collect();
+    let mut metrics = prepared.metrics();
     let mut logger = if log_on {
-        let out = args
-            .out
-            .clone()
-            .unwrap_or_else(|| default_log_path(&scenario.name, run.seed));
-        let info = RunInfo {
-            scenario_name: scenario.name.clone(),
-            scenario_text: text.clone(),
-            seed: run.seed,
-            dt_s: run.dt_s,
-            duration_s: run.duration_s,
-            speed_kn: scenario.speed_mps / 0.514_444,
-            sea: file
-                .sea
-                .as_ref()
-                .and_then(|s| serde_json::to_string(s).ok())
-                .unwrap_or_default(),
-            controller: serde_json::to_string(&run.controller).unwrap_or_default(),
-            crate_version: CRATE_VERSION.into(),
-            git_commit: git_commit(),
-            actuators: infos.iter().map(|a| a.name.clone()).collect(),
-            loops: loop_names,
-        };
-        let scene = scene_geometry(&scenario.vessel.hull, scenario.vessel.lcg_m, &run);
-        let opts = LogOptions {
-            log_every: run.log_every,
-            ..LogOptions::default()
-        };
+        let out = args.out.clone().unwrap_or_else(|| {
+            default_log_path(&prepared.loaded.scenario.name, prepared.settings.seed)
+        });
         Some(
-            McapLogger::create(&out, args.force, &info, &scene, opts)
+            prepared
+                .create_logger(&out, args.force, git_commit())
                 .map_err(|e| anyhow!("cannot start the log: {e}"))?,
         )
     } else {
         None
     };
+    let ScenarioRun {
+        loaded,
+        settings: run,
+        mut sim,
+        mut hook,
+        ..
+    } = prepared;
+    let scenario = &loaded.scenario;
     let mut progress = Progress {
         total: sim.n_steps(),
         start: Instant::now(),
@@ -342,25 +194,7 @@ pub fn run(args: RunArgs) -> CmdResult {
         log_path = Some(closed.sink.path().to_path_buf());
     }
     if let Err(e) = result {
-        let mut msg = format!("run of `{}` failed: {e}", path.display());
-        if let SimError::Diverged { .. } | SimError::PitchBeyondModel { .. } = e {
-            // the state that diverged (the stepper stops right after the step that broke the
-            // limit); pitch reported bow-up positive as everywhere in the CLI
-            let mut x = vec![0.0; sim.plant().n_states()];
-            sim.stepper().state(&mut x);
-            if x.len() >= 4 {
-                msg.push_str(&format!(
-                    "; state there: heave {:.4e} m, pitch {:.4e} deg (bow up), heave velocity \
-                     {:.4e} m/s, pitch rate {:.4e} deg/s ({} states)",
-                    x[0],
-                    -x[1].to_degrees(),
-                    x[2],
-                    -x[3].to_degrees(),
-                    x.len()
-                ));
-            }
-            msg.push_str(" (check the plant's stability: `ridecontrol model` exports it)");
-        }
+        let mut msg = failure_message(&loaded.origin, &sim, &e);
         if let Some(p) = &log_path {
             msg.push_str(&format!(
                 "; log with the failure recorded: `{}`",
@@ -371,28 +205,18 @@ pub fn run(args: RunArgs) -> CmdResult {
     }
     map.insert("steps".into(), steps as f64);
     if args.json {
-        let mut obj = serde_json::Map::new();
-        obj.insert("scenario".into(), scenario.name.clone().into());
-        obj.insert("seed".into(), run.seed.into());
-        for (k, v) in &map {
-            if k == "steps" {
-                obj.insert(k.clone(), steps.into());
-            } else if let Some(n) = serde_json::Number::from_f64(*v) {
-                obj.insert(k.clone(), serde_json::Value::Number(n));
-            }
-        }
-        obj.insert(
-            "log_path".into(),
-            log_path
-                .as_ref()
-                .map(|p| serde_json::Value::String(p.display().to_string()))
-                .unwrap_or(serde_json::Value::Null),
+        let obj = summary_json(
+            &scenario.name,
+            run.seed,
+            &map,
+            steps,
+            log_path.as_deref(),
+            sim.plant().n_states(),
         );
-        obj.insert("n_states".into(), sim.plant().n_states().into());
-        println!("{}", serde_json::Value::Object(obj));
+        println!("{obj}");
     } else {
         print_table(
-            &scenario,
+            scenario,
             &run,
             &summary,
             steps,

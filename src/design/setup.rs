@@ -58,8 +58,29 @@ impl DesignSetup {
     /// Validate every section of `loaded` (as `ridecontrol run` would: one scenario format),
     /// require a `design` section and get the database.
     pub fn new(loaded: LoadedScenario) -> Result<Self, SetupError> {
+        let section = Self::section_of(&loaded)?;
+        let db = loaded.database()?;
+        Ok(Self {
+            loaded,
+            section,
+            db,
+        })
+    }
+
+    /// As [`Self::new`] with the database given (it must be the scenario's: e.g. built once
+    /// and sent with the portable scenario to the workers of a cluster).
+    pub fn with_database(loaded: LoadedScenario, db: HydroDatabase) -> Result<Self, SetupError> {
+        let section = Self::section_of(&loaded)?;
+        Ok(Self {
+            loaded,
+            section,
+            db,
+        })
+    }
+
+    fn section_of(loaded: &LoadedScenario) -> Result<DesignSection, SetupError> {
         loaded.validate_sections()?;
-        let section = loaded
+        Ok(loaded
             .file
             .design
             .clone()
@@ -67,13 +88,7 @@ impl DesignSetup {
                 origin: loaded.origin.clone(),
                 section: "design".into(),
                 what: "sea, objectives, bounds".into(),
-            })?;
-        let db = loaded.database()?;
-        Ok(Self {
-            loaded,
-            section,
-            db,
-        })
+            })?)
     }
 
     /// The scenario's name.

@@ -36,7 +36,7 @@ pub use database::{HydroDatabase, StripIntegrals, CONVENTIONS, DATABASE_FORMAT_V
 pub use frank::FrankSections;
 pub use input::{HydroInput, HydroSettings};
 pub use interaction::{interaction_criterion, InteractionCriterion, MIN_GAP_ROUND_TRIPS};
-pub use rao::{motion, omega_from_encounter, raos, RaoPoint};
+pub use rao::{motion, omega_from_encounter, omega_from_wavelength_ratio, raos, RaoPoint};
 
 /// The database of `input` at its own wave frequencies, with the production section solver
 /// (Frank close-fit sections with the Ohmatsu lid, [`FrankSections`]).

@@ -61,6 +61,12 @@ pub fn raos(db: &HydroDatabase) -> Vec<RaoPoint> {
         .collect()
 }
 
+/// Deep-water wave frequency ω \[rad/s\] of the wave whose length is `ratio` times the
+/// waterline length `length_m`: ω = sqrt(2π g / (ratio · L)) (dispersion relation ω² = g k).
+pub fn omega_from_wavelength_ratio(ratio: f64, length_m: f64, g: f64) -> f64 {
+    (2.0 * std::f64::consts::PI * g / (ratio * length_m)).sqrt()
+}
+
 /// Wave frequency ω giving encounter frequency `omega_e` at speed `u`, heading `beta`:
 /// the root of `ω − ω²U cos β/g = ω_e` that tends to ω_e as U → 0. `None` when no wave
 /// frequency gives that ω_e (following seas beyond the maximum `g/(4U cos β)`).

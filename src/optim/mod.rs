@@ -106,9 +106,10 @@ mod problem;
 pub mod sort;
 
 pub use nsga2::{
-    archive_path, evaluate_point, penalty_sigma, BatchEvaluator, BinaryParams, ConstraintHandling,
-    Encoding, GenerationObserver, GenerationReport, Individual, Nsga2, Nsga2Config, Nsga2Result,
-    NullObserver, ObserverAction, PointOutcome, RealParams, Record, Status, FAILED_CV,
+    archive_path, evaluate_point, outcome_record, penalty_sigma, BatchEvaluator, BinaryParams,
+    ConstraintHandling, Encoding, GenerationObserver, GenerationReport, Individual, Nsga2,
+    Nsga2Config, Nsga2Result, NullObserver, ObserverAction, PointOutcome, RealParams, Record,
+    Status, FAILED_CV,
 };
 pub use problem::{validate_bounds, Evaluation, Problem};
 

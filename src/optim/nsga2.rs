@@ -1303,6 +1303,30 @@ pub trait BatchEvaluator<P: Problem> {
     ) -> Result<Vec<PointOutcome>, String>;
 }
 
+/// The archive record the driver makes of `outcome` at point `x` (generation `generation`,
+/// index `index` in its batch) for a problem of `n_obj` objectives and `n_con` constraints:
+/// the same checks (sizes, finite values), constraint violation and failure values as a run.
+pub fn outcome_record(
+    outcome: PointOutcome,
+    x: &[f64],
+    n_obj: usize,
+    n_con: usize,
+    generation: usize,
+    index: usize,
+) -> Record {
+    let o = check_outcome(outcome, n_obj, n_con);
+    Record {
+        generation,
+        index,
+        x: x.to_vec(),
+        f: o.f,
+        g: o.g,
+        cv: o.cv,
+        status: o.status,
+        message: o.message,
+    }
+}
+
 /// The driver's checks of one outcome: sizes, finite values, the constraint violation.
 fn check_outcome(outcome: PointOutcome, n_obj: usize, n_con: usize) -> Outcome {
     match outcome {

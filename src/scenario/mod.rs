@@ -42,6 +42,7 @@
 
 pub mod load;
 pub mod run;
+pub mod session;
 
 use crate::error::{in_range, positive, InvalidInput};
 use crate::hull::{Hull, HullFile, Hydrostatics};

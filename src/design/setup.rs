@@ -58,7 +58,7 @@ impl DesignSetup {
     /// Validate every section of `loaded` (as `ridecontrol run` would: one scenario format),
     /// require a `design` section and get the database.
     pub fn new(loaded: LoadedScenario) -> Result<Self, SetupError> {
-        let section = Self::section_of(&loaded)?;
+        let section = Self::design_section(&loaded)?;
         let db = loaded.database()?;
         Ok(Self {
             loaded,
@@ -70,7 +70,7 @@ impl DesignSetup {
     /// As [`Self::new`] with the database given (it must be the scenario's: e.g. built once
     /// and sent with the portable scenario to the workers of a cluster).
     pub fn with_database(loaded: LoadedScenario, db: HydroDatabase) -> Result<Self, SetupError> {
-        let section = Self::section_of(&loaded)?;
+        let section = Self::design_section(&loaded)?;
         Ok(Self {
             loaded,
             section,
@@ -78,7 +78,9 @@ impl DesignSetup {
         })
     }
 
-    fn section_of(loaded: &LoadedScenario) -> Result<DesignSection, SetupError> {
+    /// Validate every section of `loaded` and return its `design` section (an error when it
+    /// has none): the checks of [`Self::new`] before the database is built.
+    pub fn design_section(loaded: &LoadedScenario) -> Result<DesignSection, SetupError> {
         loaded.validate_sections()?;
         Ok(loaded
             .file

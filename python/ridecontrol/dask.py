@@ -62,7 +62,7 @@ def local_cluster(n_workers: Optional[int] = None, **kwargs):
     env.update(kwargs.pop("env", {}) or {})
     kwargs.setdefault("processes", True)
     kwargs.setdefault("threads_per_worker", 1)
-    kwargs.setdefault("dashboard_address", None)
+    kwargs.setdefault("dashboard_address", ":0")
     return LocalCluster(n_workers=n_workers or os.cpu_count() or 1, env=env, **kwargs)
 
 

@@ -97,11 +97,16 @@ impl PyScenario {
 
 #[pymethods]
 impl PyScenario {
-    /// Read and validate the scenario file at `path`.
+    /// Read the scenario file at `path` and validate every section present (as
+    /// `ridecontrol run` and `optimize` do: one scenario format).
     #[staticmethod]
     fn from_path(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         guarded(py, || {
-            detached(py, || Ok(Self::new(LoadedScenario::from_path(&path)?)))
+            detached(py, || {
+                let loaded = LoadedScenario::from_path(&path)?;
+                loaded.validate_sections()?;
+                Ok(Self::new(loaded))
+            })
         })
     }
 
@@ -116,9 +121,9 @@ impl PyScenario {
     ) -> PyResult<Self> {
         guarded(py, || {
             detached(py, || {
-                Ok(Self::new(LoadedScenario::from_text(
-                    &text, &origin, &base_dir,
-                )?))
+                let loaded = LoadedScenario::from_text(&text, &origin, &base_dir)?;
+                loaded.validate_sections()?;
+                Ok(Self::new(loaded))
             })
         })
     }

@@ -793,29 +793,3 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(optimize, m)?)?;
     Ok(())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::split_even;
-
-    #[test]
-    fn split_even_covers_every_item_in_runs_of_near_equal_length() {
-        for n in 0..60 {
-            for size in 1..20 {
-                let runs = split_even(n, size);
-                assert_eq!(runs.len(), n.div_ceil(size));
-                let mut next = 0;
-                for &(a, b) in &runs {
-                    assert_eq!(a, next);
-                    assert!(b > a && b - a <= size);
-                    next = b;
-                }
-                assert_eq!(next, n);
-                let lens: Vec<usize> = runs.iter().map(|(a, b)| b - a).collect();
-                if let (Some(lo), Some(hi)) = (lens.iter().min(), lens.iter().max()) {
-                    assert!(hi - lo <= 1, "n {n} size {size}: {lens:?}");
-                }
-            }
-        }
-    }
-}

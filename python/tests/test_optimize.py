@@ -29,6 +29,8 @@ def test_optimize_through_the_builtin_map_equals_the_cli(cli_run, scn, tmp_path)
     calls = []
 
     def counting_map(fn, batches):
+        sizes = [len(b) for b in batches]
+        assert max(sizes) <= 3 and max(sizes) - min(sizes) <= 1, f"balanced tasks: {sizes}"
         calls.append(len(batches))
         return builtins.map(fn, batches)
 

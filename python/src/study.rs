@@ -15,7 +15,7 @@ use pyo3::types::{PyList, PyTuple};
 use rayon::prelude::*;
 use ridecontrol::design::report::study_outputs;
 use ridecontrol::design::setup::{DesignSetup, SetupError};
-use ridecontrol::design::{AnyEvaluator, EvaluatorChoice, RideControlProblem};
+use ridecontrol::design::{AnyEvaluator, DesignError, EvaluatorChoice, RideControlProblem};
 use ridecontrol::hydro::HydroDatabase;
 use ridecontrol::optim::{
     evaluate_point, outcome_record, BatchEvaluator, Evaluation, GenerationReport, Nsga2,
@@ -31,9 +31,16 @@ use std::time::Instant;
 
 impl From<SetupError> for Error {
     fn from(e: SetupError) -> Self {
+        let field = match &e {
+            SetupError::Design {
+                error: DesignError::Input(i),
+                ..
+            } => Some(i.field.clone()),
+            _ => None,
+        };
         match e {
             SetupError::Load(l) => l.into(),
-            e if e.is_input() => Error::input(e.to_string(), None),
+            e if e.is_input() => Error::input(e.to_string(), field.as_deref()),
             e => Error::Run(e.to_string()),
         }
     }

@@ -86,7 +86,7 @@ def test_bad_study_input_raises_input_error(scn):
         rc.study(scn, evaluator="monte-carlo")
     with pytest.raises(rc.InputError) as e:
         rc.study(scn, lt_m=(0.5, 9.0))
-    assert "l_t_m" in str(e.value)
+    assert e.value.field == "design.bounds.l_t_m" and "expected" in str(e.value)
     with pytest.raises(rc.InputError, match="design"):
         rc.study(SCENARIOS / "wpc_sea_state5_rcs.json")
 

@@ -129,3 +129,22 @@ def test_model_equals_the_cli_export(rcs, cli, tmp_path):
     assert np.array_equal(m["Bd"], np.asarray(p["discrete"]["b"]))
     n = len(m["state_names"])
     assert m["A"].shape == (n, n) and m["C"].shape == (len(m["output_names"]), n)
+
+
+def test_a_run_releases_the_gil(rcs):
+    """While a run simulates in another thread, this thread keeps running Python."""
+    import threading
+    import time
+
+    rc.run(rcs, duration_s=1)  # the database is built once per Scenario
+    done = threading.Event()
+    t = threading.Thread(target=lambda: (rc.run(rcs, duration_s=120), done.set()))
+    ticks = 0
+    t0 = time.perf_counter()
+    t.start()
+    while not done.is_set():
+        ticks += 1
+    t.join()
+    wall = time.perf_counter() - t0
+    # a thread holding the GIL would leave this loop a few ticks per switch interval (5 ms)
+    assert ticks > 2000 * wall, (ticks, wall)

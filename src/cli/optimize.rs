@@ -17,19 +17,16 @@ use super::io::{write_atomic, write_json};
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Context};
 use indicatif::{ProgressBar, ProgressStyle};
-use ridecontrol::design::report::{
-    closest_to_utopia, design_space_svg, parallel_coordinates_svg, pareto_set, pareto_svg,
-};
+use ridecontrol::design::report::study_outputs;
 use ridecontrol::design::setup::{DesignOptions, DesignSetup, SetupError};
 use ridecontrol::design::MotionEvaluator;
 use ridecontrol::design::{
-    AnyEvaluator, Design, DesignBounds, EvaluatorChoice, FrequencyDomainEvaluator, Response,
-    RideControlProblem, GAIN_NAMES,
+    AnyEvaluator, Design, DesignBounds, EvaluatorChoice, FrequencyDomainEvaluator,
+    RideControlProblem,
 };
 use ridecontrol::hydro::HydroDatabase;
-use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction, Record};
+use ridecontrol::optim::{GenerationReport, Nsga2, Nsga2Config, ObserverAction};
 use ridecontrol::scenario::ScenarioFile;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// A scenario with its `design` section and database.
@@ -226,63 +223,6 @@ fn pair(flag: &str, s: &str) -> anyhow::Result<(f64, f64)> {
     }
 }
 
-#[derive(Serialize)]
-struct ParetoPoint {
-    x: Vec<f64>,
-    f: Vec<f64>,
-    g: Vec<f64>,
-    archive_index: usize,
-    /// The design's response (saturation time, angle peaks, drag, all motions).
-    response: Response,
-}
-
-#[derive(Serialize)]
-struct ParetoFile {
-    scenario: String,
-    evaluator: &'static str,
-    scale: &'static str,
-    seed: u64,
-    pop: usize,
-    generations: usize,
-    evaluations: usize,
-    variables: Vec<String>,
-    objectives: Vec<String>,
-    constraints: Vec<String>,
-    recommended: Option<usize>,
-    recommendation_rule: &'static str,
-    points: Vec<ParetoPoint>,
-}
-
-fn csv_rows(names: (&[String], &[String], &[String]), rows: &[(&Record, usize)]) -> String {
-    let mut s = String::from("archive_index,");
-    let head: Vec<String> = names
-        .0
-        .iter()
-        .chain(names.1)
-        .chain(names.2)
-        .cloned()
-        .collect();
-    s.push_str(&head.join(","));
-    s.push_str(",cv,status\n");
-    for (r, i) in rows {
-        let vals: Vec<String> =
-            r.x.iter()
-                .chain(&r.f)
-                .chain(&r.g)
-                .map(|v| format!("{v:e}"))
-                .collect();
-        let pad = names.2.len().saturating_sub(r.g.len());
-        s.push_str(&format!(
-            "{i},{}{},{:e},{:?}\n",
-            vals.join(","),
-            ",".repeat(pad),
-            r.cv,
-            r.status
-        ));
-    }
-    s
-}
-
 /// Run the command.
 pub fn run(args: OptimizeArgs) -> CmdResult {
     if args.threads == Some(0) {
@@ -422,160 +362,40 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         return Ok(());
     }
 
-    let idx = pareto_set(&result.archive);
-    let vars = problem.variable_names();
-    let objs: Vec<String> = problem
-        .objectives()
-        .iter()
-        .map(|o| o.name().to_string())
-        .collect();
-    let irregular = problem.evaluator().is_irregular();
-    let labels: Vec<String> = problem
-        .objectives()
-        .iter()
-        .map(|o| o.label(irregular).to_string())
-        .collect();
-    let scale_note = setup.scale_name();
-    let cons = problem.constraint_names();
-    let front_f: Vec<Vec<f64>> = idx.iter().map(|&i| result.archive[i].f.clone()).collect();
-    let pick = closest_to_utopia(&front_f);
-    // The Pareto designs re-evaluated (deterministic: the same bits) for their responses.
-    let front_designs: Vec<Design> = idx
-        .iter()
-        .map(|&i| problem.design(&result.archive[i].x))
-        .collect();
-    let front_resp: Vec<Response> = {
-        use rayon::prelude::*;
-        let eval = || {
-            front_designs
-                .par_iter()
-                .map(|d| problem.evaluate_design(d).map(|(r, _)| r))
-                .collect::<Result<Vec<_>, _>>()
-        };
-        match args.threads {
-            Some(n) => rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(Failure::runtime)?
-                .install(eval),
-            None => eval(),
-        }
-        .map_err(Failure::runtime)?
-    };
-    let file = ParetoFile {
-        scenario: setup.name().to_string(),
-        evaluator: problem.evaluator().choice().name(),
-        scale: scale_note,
-        seed: config.seed,
-        pop: config.pop_size,
-        generations: result.generations,
-        evaluations: result.evaluations,
-        variables: vars.clone(),
-        objectives: objs.clone(),
-        constraints: cons.clone(),
-        recommended: pick,
-        recommendation_rule:
-            "closest to the utopia point, objectives normalised to [0,1] over the Pareto set",
-        points: idx
-            .iter()
-            .zip(&front_resp)
-            .map(|(&i, r)| ParetoPoint {
-                x: result.archive[i].x.clone(),
-                f: result.archive[i].f.clone(),
-                g: result.archive[i].g.clone(),
-                archive_index: i,
-                response: *r,
-            })
-            .collect(),
-    };
-    let d = &args.out_dir;
-    write_json(&d.join("pareto.json"), &file).map_err(Failure::runtime)?;
-    write_atomic(
-        &d.join("pareto.csv"),
-        pareto_csv(
-            &vars,
-            &objs,
-            &cons,
-            &idx,
-            &result.archive,
-            &front_designs,
-            &front_resp,
+    let outputs = || {
+        study_outputs(
+            setup.name(),
+            problem.evaluator().choice().name(),
+            setup.scale_name(),
+            &problem,
+            &config,
+            &result,
         )
-        .as_bytes(),
-    )
-    .map_err(Failure::runtime)?;
-    let all: Vec<(&Record, usize)> = result
-        .archive
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (r, i))
-        .collect();
-    write_atomic(
-        &d.join("archive.csv"),
-        csv_rows((&vars, &objs, &cons), &all).as_bytes(),
-    )
-    .map_err(Failure::runtime)?;
-    let sea = if irregular {
-        "irregular sea, RMS values"
-    } else {
-        "regular waves, RAOs"
     };
-    if objs.len() >= 2 {
-        let feas: Vec<&Record> = result
-            .archive
-            .iter()
-            .filter(|r| r.cv <= 0.0 && r.f.len() >= 2)
-            .collect();
-        let cloud: Vec<(f64, f64)> = feas.iter().map(|r| (r.f[0], r.f[1])).collect();
-        let fr: Vec<(f64, f64)> = front_f.iter().map(|f| (f[0], f[1])).collect();
-        let p = pick.map(|k| fr[k]);
-        let svg = pareto_svg(
-            &format!("Objective space ({sea}, {scale_note})"),
-            (&labels[0], &labels[1]),
-            &cloud,
-            &fr,
-            p,
-        )
-        .map_err(|e| Failure::runtime(anyhow!(e)))?;
-        write_atomic(&d.join("pareto.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
-        let c3: Vec<[f64; 3]> = feas.iter().map(|r| [r.x[0], r.x[1], r.x[2]]).collect();
-        let f3: Vec<[f64; 3]> = idx
-            .iter()
-            .map(|&i| {
-                let x = &result.archive[i].x;
-                [x[0], x[1], x[2]]
-            })
-            .collect();
-        let svg = design_space_svg(&c3, &f3, pick.map(|k| f3[k]))
-            .map_err(|e| Failure::runtime(anyhow!(e)))?;
-        write_atomic(&d.join("design_space.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
+    let out = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(Failure::runtime)?
+            .install(outputs),
+        None => outputs(),
     }
-    if !idx.is_empty() {
-        let mut axes: Vec<String> = vec!["l_T [m]".into(), "A_T [m²]".into(), "A_F [m²]".into()];
-        axes.extend(GAIN_LABELS.iter().map(|s| s.to_string()));
-        axes.extend(labels.iter().cloned());
-        axes.push("T-foil saturation [% time]".into());
-        axes.push("tab saturation [% time]".into());
-        let rows: Vec<Vec<f64>> = front_designs
-            .iter()
-            .zip(&front_f)
-            .zip(&front_resp)
-            .map(|((dz, f), r)| {
-                let mut v = vec![dz.l_t_m, dz.at_m2, dz.af_m2];
-                v.extend(dz.gains.tunable());
-                v.extend(f.iter().copied());
-                v.push(100.0 * r.tfoil_saturation_fraction);
-                v.push(100.0 * r.tab_saturation_fraction);
-                v
-            })
-            .collect();
-        let svg = parallel_coordinates_svg(
-            &format!("Pareto set: design, gains, objectives ({sea}, {scale_note})"),
-            &axes,
-            &rows,
-            pick,
-        )
-        .map_err(|e| Failure::runtime(anyhow!(e)))?;
+    .map_err(|e| Failure::runtime(anyhow!(e)))?;
+    let (idx, pick) = (&out.pareto_indices, out.recommended);
+    let vars = &out.pareto.variables;
+    let objs = &out.pareto.objectives;
+    let cons = &out.pareto.constraints;
+    let d = &args.out_dir;
+    write_json(&d.join("pareto.json"), &out.pareto).map_err(Failure::runtime)?;
+    write_atomic(&d.join("pareto.csv"), out.pareto_csv.as_bytes()).map_err(Failure::runtime)?;
+    write_atomic(&d.join("archive.csv"), out.archive_csv.as_bytes()).map_err(Failure::runtime)?;
+    if let Some((objective_space, design_space)) = &out.figures {
+        write_atomic(&d.join("pareto.svg"), objective_space.as_bytes())
+            .map_err(Failure::runtime)?;
+        write_atomic(&d.join("design_space.svg"), design_space.as_bytes())
+            .map_err(Failure::runtime)?;
+    }
+    if let Some(svg) = &out.parallel {
         write_atomic(&d.join("parallel.svg"), svg.as_bytes()).map_err(Failure::runtime)?;
     }
     println!(
@@ -636,14 +456,6 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
     Ok(())
 }
 
-/// Labels of the four gains with their units.
-const GAIN_LABELS: [&str; 4] = [
-    "T-foil pitch-rate gain [s]",
-    "T-foil heave-velocity gain [rad·s/m]",
-    "tab pitch-rate gain [s]",
-    "tab heave-velocity gain [rad·s/m]",
-];
-
 #[derive(Debug, Default)]
 struct Binding {
     rejected: usize,
@@ -657,7 +469,11 @@ struct Binding {
 }
 
 /// Counts of designs whose angle (saturation) constraints bind: the last two constraints.
-fn binding_counts(archive: &[Record], front: &[usize], n_cons: usize) -> Binding {
+fn binding_counts(
+    archive: &[ridecontrol::optim::Record],
+    front: &[usize],
+    n_cons: usize,
+) -> Binding {
     let mut b = Binding::default();
     if n_cons < 2 {
         return b;
@@ -688,64 +504,6 @@ fn binding_counts(archive: &[Record], front: &[usize], n_cons: usize) -> Binding
         b.front_binding += usize::from(gt > -0.2 || gf > -0.2);
     }
     b
-}
-
-/// `pareto.csv`: per Pareto design its archive index, the decision variables, the four gains
-/// it flies, objectives, constraints, CV, status and its response (saturation time, peaks,
-/// drag).
-fn pareto_csv(
-    vars: &[String],
-    objs: &[String],
-    cons: &[String],
-    idx: &[usize],
-    archive: &[Record],
-    designs: &[Design],
-    resp: &[Response],
-) -> String {
-    let mut head: Vec<String> = vec!["archive_index".into()];
-    head.extend(vars.iter().cloned());
-    head.extend(GAIN_NAMES.iter().map(|g| format!("gain_{g}")));
-    head.extend(objs.iter().cloned());
-    head.extend(cons.iter().map(|c| format!("g_{c}")));
-    head.extend(
-        [
-            "cv",
-            "status",
-            "tfoil_saturation_percent",
-            "tab_saturation_percent",
-            "tfoil_peak_command_deg",
-            "tab_peak_deviation_deg",
-            "induced_drag_n",
-            "appendage_drag_n",
-        ]
-        .iter()
-        .map(|s| s.to_string()),
-    );
-    let mut s = head.join(",");
-    s.push('\n');
-    for ((&i, d), r) in idx.iter().zip(designs).zip(resp) {
-        let rec = &archive[i];
-        let mut row: Vec<String> = vec![i.to_string()];
-        row.extend(rec.x.iter().map(|v| format!("{v:e}")));
-        row.extend(d.gains.tunable().iter().map(|v| format!("{v:e}")));
-        row.extend(rec.f.iter().map(|v| format!("{v:e}")));
-        row.extend(rec.g.iter().map(|v| format!("{v:e}")));
-        row.push(format!("{:e}", rec.cv));
-        row.push(format!("{:?}", rec.status));
-        for v in [
-            100.0 * r.tfoil_saturation_fraction,
-            100.0 * r.tab_saturation_fraction,
-            r.tfoil_peak_deg,
-            r.tab_peak_deg,
-            r.induced_drag_n,
-            r.appendage_drag_n,
-        ] {
-            row.push(format!("{v:e}"));
-        }
-        s.push_str(&row.join(","));
-        s.push('\n');
-    }
-    s
 }
 
 pub(super) struct SummaryTable {

@@ -452,6 +452,9 @@ pub trait MotionEvaluator: Sync {
     fn tab_x_m(&self) -> f64;
     /// The angle limits the constraints are measured against.
     fn limits(&self) -> Limits;
+    /// Whether the objectives are RMS values of an irregular sea (else RAOs of a regular
+    /// wave): it decides the labels of the reports.
+    fn is_irregular(&self) -> bool;
     /// The databases of the operating conditions, in order (default: the one database).
     fn databases(&self) -> Vec<&HydroDatabase> {
         vec![self.database()]
@@ -800,6 +803,9 @@ impl MotionEvaluator for FrequencyDomainEvaluator {
         self.tab_x_m
     }
 
+    fn is_irregular(&self) -> bool {
+        FrequencyDomainEvaluator::is_irregular(self)
+    }
     fn limits(&self) -> Limits {
         self.limits
     }

@@ -141,6 +141,9 @@ impl MotionEvaluator for ProfileEvaluator {
         self.conditions[0].seeds[0].tab_x_m()
     }
 
+    fn is_irregular(&self) -> bool {
+        true
+    }
     fn limits(&self) -> Limits {
         self.conditions[0].seeds[0].limits()
     }

@@ -78,17 +78,23 @@ impl DesignSetup {
     /// Validate every section of `loaded` (as `ridecontrol run` would: one scenario format),
     /// require a `design` section and get the database.
     pub fn new(loaded: LoadedScenario) -> Result<Self, SetupError> {
-        loaded.validate_sections()?;
-        let section = loaded
-            .file
-            .design
-            .clone()
-            .ok_or_else(|| LoadError::Missing {
-                origin: loaded.origin.clone(),
-                section: "design".into(),
-                what: "sea, objectives, bounds".into(),
-            })?;
+        let section = Self::design_section(&loaded)?;
         let db = loaded.database()?;
+        Self::assemble(loaded, section, db)
+    }
+
+    /// As [`Self::new`] with the database given (it must be the scenario's: e.g. built once
+    /// and sent with the portable scenario to the workers of a cluster).
+    pub fn with_database(loaded: LoadedScenario, db: HydroDatabase) -> Result<Self, SetupError> {
+        let section = Self::design_section(&loaded)?;
+        Self::assemble(loaded, section, db)
+    }
+
+    fn assemble(
+        loaded: LoadedScenario,
+        section: DesignSection,
+        db: HydroDatabase,
+    ) -> Result<Self, SetupError> {
         let full_scale = section.full_scale;
         let setup = Self {
             loaded,
@@ -100,6 +106,21 @@ impl DesignSetup {
             setup.froude_scale()?;
         }
         Ok(setup)
+    }
+
+    /// Validate every section of `loaded` and return its `design` section (an error when it
+    /// has none): the checks of [`Self::new`] before the database is built.
+    pub fn design_section(loaded: &LoadedScenario) -> Result<DesignSection, SetupError> {
+        loaded.validate_sections()?;
+        Ok(loaded
+            .file
+            .design
+            .clone()
+            .ok_or_else(|| LoadError::Missing {
+                origin: loaded.origin.clone(),
+                section: "design".into(),
+                what: "sea, objectives, bounds".into(),
+            })?)
     }
 
     /// The Froude scale the evaluators report at: `Some` when [`Self::full_scale`] (an

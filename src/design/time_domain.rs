@@ -531,6 +531,9 @@ impl MotionEvaluator for TimeDomainEvaluator {
         self.tab_x_m
     }
 
+    fn is_irregular(&self) -> bool {
+        true
+    }
     fn limits(&self) -> Limits {
         self.limits
     }
@@ -614,6 +617,9 @@ impl MotionEvaluator for AnyEvaluator {
             Self::TimeDomain(e) => e.tab_x_m(),
             Self::Profile(e) => e.tab_x_m(),
         }
+    }
+    fn is_irregular(&self) -> bool {
+        AnyEvaluator::is_irregular(self)
     }
     fn limits(&self) -> Limits {
         match self {

@@ -42,6 +42,7 @@
 
 pub mod load;
 pub mod run;
+pub mod session;
 pub mod tunable;
 
 use crate::error::{in_range, positive, InvalidInput};

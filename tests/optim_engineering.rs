@@ -185,8 +185,7 @@ impl std::fmt::Display for Injected {
 fn hash_x(x: &[f64]) -> u64 {
     let mut h = 0u64;
     for v in x {
-        let mut s = h ^ v.to_bits();
-        h = ridecontrol::rng::splitmix64(&mut s);
+        h = ridecontrol::rng::splitmix64_of(h ^ v.to_bits());
     }
     h
 }

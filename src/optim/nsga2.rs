@@ -1157,8 +1157,7 @@ struct KeyHasher(u64);
 
 impl std::hash::Hasher for KeyHasher {
     fn finish(&self) -> u64 {
-        let mut s = self.0;
-        crate::rng::splitmix64(&mut s)
+        crate::rng::splitmix64_of(self.0)
     }
     fn write(&mut self, bytes: &[u8]) {
         let mut chunks = bytes.chunks_exact(8);

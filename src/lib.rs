@@ -64,6 +64,7 @@ pub mod design;
 pub mod error;
 pub mod hull;
 pub mod hydro;
+pub mod limits;
 pub mod log;
 pub mod metrics;
 pub mod model;

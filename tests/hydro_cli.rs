@@ -158,7 +158,12 @@ fn bad_input_exits_2_naming_file_field_and_range() {
     assert_bad(
         p,
         &hydro("neg.json"),
-        &["neg.json", "vessel.hull.demihull.beam_m", "-0.3", "> 0"],
+        &[
+            "neg.json",
+            "vessel.hull.demihull.beam_m",
+            "-0.3",
+            "[0.01, 60] m",
+        ],
     );
     // zero dimension
     write(
@@ -166,7 +171,38 @@ fn bad_input_exits_2_naming_file_field_and_range() {
         "zero.json",
         &SMALL.replace("\"draught_m\":0.1875", "\"draught_m\":0"),
     );
-    assert_bad(p, &hydro("zero.json"), &["zero.json", "draught_m", "> 0"]);
+    assert_bad(
+        p,
+        &hydro("zero.json"),
+        &["zero.json", "draught_m", "[0.005, 20] m"],
+    );
+    // implausible dimension: a 3e9 m hull (its plant's eigen-decomposition never converges)
+    write(
+        p,
+        "huge.json",
+        &SMALL.replace("\"length_m\":3.0", "\"length_m\":3e9"),
+    );
+    assert_bad(
+        p,
+        &hydro("huge.json"),
+        &[
+            "huge.json",
+            "demihull.length_m",
+            "[0.5, 300] m",
+            "300 m ship",
+        ],
+    );
+    // slender-hull proportions: a beam of 0.6 L
+    write(
+        p,
+        "wide.json",
+        &SMALL.replace("\"beam_m\":0.3", "\"beam_m\":1.8"),
+    );
+    assert_bad(
+        p,
+        &hydro("wide.json"),
+        &["wide.json", "demihull.beam_m", "= [0.02, 0.5] L"],
+    );
     // frequency <= 0
     write(
         p,
@@ -179,7 +215,7 @@ fn bad_input_exits_2_naming_file_field_and_range() {
     assert_bad(
         p,
         &hydro("freq.json"),
-        &["freq.json", "hydro.omega_min_rad_s", "> 0"],
+        &["freq.json", "hydro.omega_min_rad_s", "[0.05, 60] rad/s"],
     );
     // unreadable file
     assert_bad(p, &hydro("missing.json"), &["missing.json"]);

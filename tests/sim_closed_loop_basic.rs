@@ -431,7 +431,7 @@ fn divergence_stops_the_run_and_the_log_records_the_failure() {
         ..Default::default()
     };
     let plant = plant_with_lift_terms(&p.plant, &terms).unwrap();
-    assert!(plant.max_pole_real() > 0.0);
+    assert!(plant.max_pole_real().unwrap() > 0.0);
     let mut hook = p.hook;
     let mut sim = Simulation::new(plant, &p.waves, p.sim).unwrap();
     let mut info = ridecontrol::log::synthetic::run_info(60.0, 0.01, 3);

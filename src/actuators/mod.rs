@@ -47,7 +47,10 @@ pub use lift::{
 };
 pub use servo::{Servo, ServoLimits};
 
-use crate::error::{finite, positive, InvalidInput};
+use crate::error::{finite, InvalidInput};
+use crate::limits::{
+    ASPECT_RATIO, DRAUGHT_M, FOIL_AREA_M2, POSITION_M, RATE_LIMIT_DEG_S, SPAN_M, TIME_CONSTANT_S,
+};
 
 /// Most actuators a set can hold (fixed-size demands, no allocation per step).
 pub const MAX_ACTUATORS: usize = 8;
@@ -613,8 +616,8 @@ impl ActuatorSet {
 
 fn aspect_ratio(area: f64, span: Option<f64>, ar: Option<f64>) -> Result<f64, InvalidInput> {
     match (span, ar) {
-        (Some(s), None) => Ok(positive("span_m", s)?.powi(2) / area),
-        (None, Some(a)) => positive("aspect_ratio", a),
+        (Some(s), None) => Ok(SPAN_M.check("span_m", s)?.powi(2) / area),
+        (None, Some(a)) => ASPECT_RATIO.check("aspect_ratio", a),
         _ => Err(InvalidInput::new(
             "aspect_ratio",
             "none or both of span_m, aspect_ratio",
@@ -639,11 +642,8 @@ fn servo_limits(
             format!("< max_angle_deg ({max})"),
         ));
     }
-    let rate = positive("rate_limit_deg_s", rate_deg_s)?;
-    let tc = finite("time_constant_s", time_constant_s)?;
-    if tc < 0.0 {
-        return Err(InvalidInput::new("time_constant_s", tc, "a number ≥ 0"));
-    }
+    let rate = RATE_LIMIT_DEG_S.check("rate_limit_deg_s", rate_deg_s)?;
+    let tc = TIME_CONSTANT_S.check("time_constant_s", time_constant_s)?;
     let bias = finite("bias_deg", bias_deg)?;
     if bias < min || bias > max {
         return Err(InvalidInput::new(
@@ -662,9 +662,9 @@ fn servo_limits(
 }
 
 fn tfoil_from_config(c: &TFoilConfig) -> Result<(TFoil, ServoLimits), InvalidInput> {
-    let x = finite("lt_m", c.lt_m)?;
-    let y = finite("y_m", c.y_m)?;
-    let area = positive("area_per_foil_m2", c.area_m2)?;
+    let x = POSITION_M.check("lt_m", c.lt_m)?;
+    let y = POSITION_M.check("y_m", c.y_m)?;
+    let area = FOIL_AREA_M2.check("area_per_foil_m2", c.area_m2)?;
     let ar = aspect_ratio(area, c.span_m, c.aspect_ratio)?;
     let stall = crate::error::in_range("stall_angle_deg", c.stall_angle_deg, 0.0, 90.0)?;
     if stall <= 0.0 {
@@ -676,12 +676,11 @@ fn tfoil_from_config(c: &TFoilConfig) -> Result<(TFoil, ServoLimits), InvalidInp
     }
     let depth = match c.depth_m {
         Some(d) => {
-            let d = finite("depth_m", d)?;
-            if d < 0.0 {
+            if !(d.is_finite() && (0.0..=DRAUGHT_M.hi).contains(&d)) {
                 return Err(InvalidInput::new(
                     "depth_m",
                     d,
-                    "a number ≥ 0 (below the waterline)",
+                    format!("a number in [0, {}] m (below the waterline)", DRAUGHT_M.hi),
                 ));
             }
             d
@@ -719,11 +718,11 @@ fn tfoil_from_config(c: &TFoilConfig) -> Result<(TFoil, ServoLimits), InvalidInp
 }
 
 fn trimtab_from_config(c: &TrimTabConfig) -> Result<(TrimTab, ServoLimits), InvalidInput> {
-    let x = finite("x_m", c.x_m)?;
-    let y = finite("y_m", c.y_m)?;
-    let area = positive("area_per_foil_m2", c.area_m2)?;
+    let x = POSITION_M.check("x_m", c.x_m)?;
+    let y = POSITION_M.check("y_m", c.y_m)?;
+    let area = FOIL_AREA_M2.check("area_per_foil_m2", c.area_m2)?;
     let cl_delta = match (c.lift_slope_per_rad, c.span_m, c.aspect_ratio) {
-        (Some(k), None, None) => positive("lift_slope_per_rad", k)?,
+        (Some(k), None, None) => crate::error::in_range("lift_slope_per_rad", k, 1e-3, 20.0)?,
         (None, s, a) => lift_slope_eq9(aspect_ratio(area, s, a)?),
         _ => {
             return Err(InvalidInput::new(

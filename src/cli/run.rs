@@ -68,13 +68,8 @@ pub fn load_run(
     let mut run = RunSettings::new(&file, &scenario)
         .map_err(|e| anyhow!("invalid `{}`: {e}", path.display()))?;
     if let Some(d) = duration_s {
-        if !(d.is_finite() && d > 0.0 && d >= run.dt_s) {
-            return Err(anyhow!(
-                "`--duration-s` = {d}: expected a finite number >= dt_s ({})",
-                run.dt_s
-            ));
-        }
-        run.duration_s = d;
+        run.duration_s = ridecontrol::scenario::run::check_duration("--duration-s", d, run.dt_s)
+            .map_err(|e| anyhow!("{e}"))?;
         run.ramp_s = run.ramp_s.min(d);
     }
     if let Some(s) = seed {

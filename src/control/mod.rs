@@ -649,7 +649,7 @@ impl ControllerConfig {
                 match sample_rate_hz {
                     None => Ok(Box::new(pid)),
                     Some(f) => {
-                        let f = crate::error::positive("sample_rate_hz", *f)?;
+                        let f = crate::limits::SAMPLE_RATE_HZ.check("sample_rate_hz", *f)?;
                         Ok(Box::new(Sampled::new(Box::new(pid), 1.0 / f, n)?))
                     }
                 }

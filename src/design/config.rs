@@ -73,11 +73,14 @@ impl DesignSection {
         if let Some(d) = &self.drag {
             d.validate()?;
         }
-        if self.exposure_s.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+        if self
+            .exposure_s
+            .is_some_and(|t| !(t.is_finite() && (1.0..=1e6).contains(&t)))
+        {
             return Err(InvalidInput::new(
                 "design.exposure_s",
                 self.exposure_s.unwrap_or_default(),
-                "a finite duration > 0 s",
+                "a duration in [1, 1e6] s (motion-sickness exposure; 2 h = 7200 s typical)",
             ));
         }
         Ok(())

@@ -153,9 +153,14 @@ impl SeaSpec {
             SeaSpec::Irregular { hs_m } => vec![("design.sea.irregular.hs_m", *hs_m)],
         };
         for (name, v) in named {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(InvalidInput::new(name, v, "a finite number > 0"));
-            }
+            let limit = if name.ends_with("wavelength_over_length") {
+                crate::limits::WAVELENGTH_OVER_LENGTH
+            } else if name.ends_with("amplitude_m") {
+                crate::limits::WAVE_AMPLITUDE_M
+            } else {
+                crate::limits::HS_M
+            };
+            limit.check(name, v)?;
         }
         Ok(())
     }
@@ -198,8 +203,13 @@ impl Limits {
             ("design.limits.tab_max_deg", self.tab_max_deg),
             ("design.limits.peak_factor", self.peak_factor),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(InvalidInput::new(name, v, "a finite number > 0"));
+            let hi = if name.ends_with("peak_factor") {
+                10.0
+            } else {
+                90.0
+            };
+            if !(v.is_finite() && v > 0.0 && v <= hi) {
+                return Err(InvalidInput::new(name, v, format!("a number in (0, {hi}]")));
             }
         }
         if !(self.tab_bias_deg > 0.0 && self.tab_bias_deg < self.tab_max_deg) {
@@ -222,6 +232,10 @@ pub struct ControllerGains {
     /// Trim-tab gains.
     pub tab: FeedbackGains,
 }
+
+/// Largest total area A_T or A_F of a design \[m²\]: both demihulls' surfaces at the largest
+/// area of one surface ([`crate::limits::FOIL_AREA_M2`]).
+pub const MAX_TOTAL_AREA_M2: f64 = 2.0 * crate::limits::FOIL_AREA_M2.hi;
 
 /// Names of the co-design gain variables, in the order they follow `(l_T, A_T, A_F)`.
 pub const GAIN_NAMES: [&str; 4] = [
@@ -280,11 +294,12 @@ impl Design {
             ));
         }
         for (name, v) in [("at_m2", self.at_m2), ("af_m2", self.af_m2)] {
-            if !(v.is_finite() && v >= 0.0) {
+            let hi = MAX_TOTAL_AREA_M2;
+            if !(v.is_finite() && v >= 0.0 && v <= hi) {
                 return Err(InvalidInput::new(
                     format!("{field}.{name}"),
                     v,
-                    "a finite total area >= 0 m² (0 = surface absent)",
+                    format!("a total area in [0, {hi}] m² (0 = surface absent)"),
                 ));
             }
         }
@@ -824,12 +839,12 @@ impl DesignBounds {
                 format!("within (0, {bow_x_m:.4}] m: forward of the LCG and not beyond the bow"),
             ));
         }
-        for (name, (lo, _)) in [pairs[1], pairs[2]] {
-            if lo <= 0.0 {
+        for (name, (lo, hi)) in [pairs[1], pairs[2]] {
+            if lo <= 0.0 || hi > MAX_TOTAL_AREA_M2 {
                 return Err(InvalidInput::new(
                     name,
-                    format!("lower bound {lo}"),
-                    "an area > 0 m²",
+                    format!("[{lo}, {hi}]"),
+                    format!("total areas within (0, {MAX_TOTAL_AREA_M2}] m²"),
                 ));
             }
         }

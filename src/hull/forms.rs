@@ -1,7 +1,8 @@
 //! Demihull forms (offsets, Wigley, round-bilge transom) and the hull file layout.
 
 use super::DemihullForm;
-use crate::error::{in_range, positive, InvalidInput};
+use crate::error::{in_range, InvalidInput};
+use crate::limits::{BEAM_M, DRAUGHT_M, HULL_LENGTH_M, OFFSET_COORDINATE_M};
 use serde::{Deserialize, Serialize};
 
 /// A hull file (`scenarios/hulls/*.json`).
@@ -60,9 +61,9 @@ pub struct Wigley {
 
 impl Wigley {
     pub(crate) fn validate(&self) -> Result<(), InvalidInput> {
-        positive("length_m", self.length_m)?;
-        positive("beam_m", self.beam_m)?;
-        positive("draught_m", self.draught_m)?;
+        HULL_LENGTH_M.check("length_m", self.length_m)?;
+        BEAM_M.check("beam_m", self.beam_m)?;
+        DRAUGHT_M.check("draught_m", self.draught_m)?;
         in_range("alpha", self.alpha, 0.0, 1.0)?;
         Ok(())
     }
@@ -119,9 +120,9 @@ pub struct RoundBilge {
 
 impl RoundBilge {
     pub(crate) fn validate(&self) -> Result<(), InvalidInput> {
-        positive("length_m", self.length_m)?;
-        positive("beam_m", self.beam_m)?;
-        positive("draught_m", self.draught_m)?;
+        HULL_LENGTH_M.check("length_m", self.length_m)?;
+        BEAM_M.check("beam_m", self.beam_m)?;
+        DRAUGHT_M.check("draught_m", self.draught_m)?;
         in_range("max_section_at", self.max_section_at, 0.05, 0.95)?;
         in_range("transom_beam_ratio", self.transom_beam_ratio, 0.0, 1.0)?;
         in_range(
@@ -211,7 +212,7 @@ pub struct Offsets {
 
 impl Offsets {
     pub(crate) fn validate(&self) -> Result<(), InvalidInput> {
-        positive("draught_m", self.draught_m)?;
+        DRAUGHT_M.check("draught_m", self.draught_m)?;
         if self.stations.len() < 2 {
             return Err(InvalidInput::new(
                 "stations",
@@ -221,7 +222,7 @@ impl Offsets {
         }
         for (i, st) in self.stations.iter().enumerate() {
             let f = format!("stations[{i}]");
-            crate::error::finite(&format!("{f}.x_m"), st.x_m)?;
+            OFFSET_COORDINATE_M.check(&format!("{f}.x_m"), st.x_m)?;
             if i > 0 && st.x_m <= self.stations[i - 1].x_m {
                 return Err(InvalidInput::new(
                     format!("{f}.x_m"),
@@ -242,14 +243,14 @@ impl Offsets {
             }
             for (j, p) in st.points_m.iter().enumerate() {
                 let pf = format!("{f}.points_m[{j}]");
-                if !(p[0].is_finite() && p[0] >= 0.0) {
+                if !(p[0].is_finite() && p[0] >= 0.0 && p[0] <= OFFSET_COORDINATE_M.hi) {
                     return Err(InvalidInput::new(
                         format!("{pf}[0]"),
                         p[0],
-                        "a half breadth y_m >= 0",
+                        format!("a half breadth y_m in [0, {}] m", OFFSET_COORDINATE_M.hi),
                     ));
                 }
-                crate::error::finite(&format!("{pf}[1]"), p[1])?;
+                OFFSET_COORDINATE_M.check(&format!("{pf}[1]"), p[1])?;
                 if j > 0 && p[1] < st.points_m[j - 1][1] {
                     return Err(InvalidInput::new(
                         format!("{pf}[1]"),

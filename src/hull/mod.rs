@@ -181,8 +181,20 @@ impl Hull {
             demihull,
             spacing_m,
         };
+        hull.check_proportions().map_err(|e| e.within("demihull"))?;
         if spacing_m > 0.0 {
             let max_half = hull.max_half_beam_m();
+            let max_spacing = crate::limits::MAX_SPACING_OVER_LENGTH * hull.length_m();
+            if spacing_m > max_spacing {
+                return Err(InvalidInput::new(
+                    "spacing_m",
+                    spacing_m,
+                    format!(
+                        "at most {} L = {max_spacing:.4} m (catamaran demihull spacing; 0 = monohull)",
+                        crate::limits::MAX_SPACING_OVER_LENGTH
+                    ),
+                ));
+            }
             if spacing_m < 2.0 * max_half {
                 return Err(InvalidInput::new(
                     "spacing_m",
@@ -195,6 +207,36 @@ impl Hull {
             }
         }
         Ok(hull)
+    }
+
+    /// The slender-hull proportions of [`crate::limits`]: waterline length, beam over length,
+    /// draught over length (field paths relative to the demihull form).
+    fn check_proportions(&self) -> Result<(), InvalidInput> {
+        use crate::limits::{BEAM_OVER_LENGTH, DRAUGHT_OVER_LENGTH, HULL_LENGTH_M};
+        let l = self.length_m();
+        let (length_field, beam_field, draught_field) = match &self.demihull {
+            DemihullForm::Offsets(_) => ("stations", "stations", "draught_m"),
+            _ => ("length_m", "beam_m", "draught_m"),
+        };
+        HULL_LENGTH_M.check(length_field, l)?;
+        let b = self.max_waterline_beam_m();
+        if !(b > 0.0) {
+            return Err(InvalidInput::new(
+                beam_field,
+                "no immersed section",
+                "a hull with a waterline beam > 0 (check the offsets against draught_m)",
+            ));
+        }
+        BEAM_OVER_LENGTH
+            .check_relative(beam_field, b, l, "L")
+            .map_err(|mut e| {
+                if beam_field == "stations" {
+                    e.value = format!("waterline beam {b:.4} m");
+                }
+                e
+            })?;
+        DRAUGHT_OVER_LENGTH.check_relative(draught_field, self.draught_m(), l, "L")?;
+        Ok(())
     }
 
     /// Number of demihulls: 2 for a catamaran, 1 for a monohull.

@@ -70,6 +70,33 @@ pub enum ExpmError {
     /// The Padé denominator was singular (cannot happen for finite input after scaling).
     #[error("Padé denominator singular in the matrix exponential")]
     Singular,
+    /// The 1-norm overflows (entries near the largest f64): e^A is not representable and the
+    /// scaling would need more squarings than an f64 exponent has.
+    #[error("matrix exponential of a matrix whose 1-norm overflows")]
+    NormOverflow,
+}
+
+/// Most Francis QR sweeps per state of the bounded eigenvalue iteration ([`eigenvalues`]).
+pub const SCHUR_SWEEPS_PER_STATE: usize = 1000;
+
+/// Eigenvalues of the real square matrix `a` by nalgebra's real Schur form, with the QR
+/// iteration bounded to [`SCHUR_SWEEPS_PER_STATE`] × n sweeps (nalgebra's unbounded form
+/// spins forever on matrices with entries far outside any physical range). `None` when `a`
+/// is not square, holds a non-finite entry or the iteration does not converge.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex64>> {
+    let n = a.nrows();
+    if a.ncols() != n || a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    if n == 0 {
+        return Some(Vec::new());
+    }
+    let schur =
+        nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_SWEEPS_PER_STATE * n)?;
+    let eig: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
+    eig.iter()
+        .all(|l| l.re.is_finite() && l.im.is_finite())
+        .then_some(eig)
 }
 
 /// e^A by scaling and squaring with Padé(13) (Higham 2005).
@@ -88,6 +115,10 @@ pub fn expm<T: ComplexField<RealField = f64>>(a: &DMatrix<T>) -> Result<DMatrix<
         return Ok(a.clone());
     }
     let nrm = norm1(a);
+    if !nrm.is_finite() {
+        return Err(ExpmError::NormOverflow);
+    }
+    // at most ⌈log2(f64::MAX / θ13)⌉ ≈ 1022 squarings
     let s = if nrm > THETA13 {
         (nrm / THETA13).log2().ceil().max(0.0) as i32
     } else {
@@ -238,7 +269,8 @@ pub fn real_modal(a: &DMatrix<f64>) -> Option<RealModal> {
     let (q, t) = if n == 1 {
         (DMatrix::identity(1, 1), a.clone())
     } else {
-        nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, 1000 * n)?.unpack()
+        nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_SWEEPS_PER_STATE * n)?
+            .unpack()
     };
     // Blocks of T: (start, size).
     let mut blocks = Vec::new();
@@ -381,6 +413,20 @@ pub fn real_modal(a: &DMatrix<f64>) -> Option<RealModal> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn bounded_eigenvalues_and_overflowing_norms_are_errors_not_hangs() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -4.0, -0.4]);
+        let mut l = eigenvalues(&a).unwrap();
+        l.sort_by(|x, y| x.im.total_cmp(&y.im));
+        assert!((l[1].re + 0.2).abs() < 1e-12 && (l[1].im - (4.0f64 - 0.04).sqrt()).abs() < 1e-12);
+        let mut bad = a.clone();
+        bad[(0, 1)] = f64::NAN;
+        assert!(eigenvalues(&bad).is_none());
+        let huge = DMatrix::from_element(3, 3, 1e308);
+        assert_eq!(expm(&huge).unwrap_err(), ExpmError::NormOverflow);
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 

@@ -1,6 +1,6 @@
 //! The continuous-time LTI plant, its two constructors, frequency response and export.
 
-use super::expm::{zoh, ExpmError};
+use super::expm::{eigenvalues, zoh, ExpmError, SCHUR_SWEEPS_PER_STATE};
 use super::fit::{
     dense_grid, fit_kernel_bounded, fit_matrix_common_poles, FitError, FitOptions, KernelData,
     KernelFitReport, RadiationKernel, ReBounds, DENSE_POINTS,
@@ -130,6 +130,16 @@ pub enum ModelError {
     /// Invalid fit options.
     #[error("fit options: {0}")]
     Options(crate::InvalidInput),
+    /// The eigenvalue iteration on the plant matrix did not converge (a matrix with entries
+    /// far outside any physical range).
+    #[error(
+        "the eigenvalues of the {n_states}-state plant matrix did not converge within {} QR sweeps per state (plant entries out of any physical range?)",
+        SCHUR_SWEEPS_PER_STATE
+    )]
+    Eigenvalues {
+        /// States of the plant.
+        n_states: usize,
+    },
     /// The assembled fluid-memory plant has eigenvalues with Re λ ≥ 0 (the forward-speed
     /// maps are not passive, so a passive fit does not guarantee a stable plant at speed).
     #[error("the fluid-memory plant at U = {speed_mps:.3} m/s is unstable: {}", describe_modes(.modes))]
@@ -210,6 +220,7 @@ fn eigenvector(a: &DMatrix<f64>, lambda: Complex64) -> Option<Vec<Complex64>> {
 pub fn diagnose_instability(plant: &Plant) -> Vec<UnstableMode> {
     let mut poles: Vec<Complex64> = plant
         .poles()
+        .unwrap_or_default()
         .into_iter()
         .filter(|l| l.re >= 0.0 && l.im >= 0.0)
         .collect();
@@ -369,17 +380,21 @@ impl Plant {
         self.c.nrows()
     }
 
-    /// Eigenvalues of A \[rad/s\].
-    pub fn poles(&self) -> Vec<Complex64> {
-        self.a.complex_eigenvalues().iter().copied().collect()
+    /// Eigenvalues of A \[rad/s\] (bounded QR iteration, see [`super::expm::eigenvalues`]);
+    /// [`ModelError::Eigenvalues`] when it does not converge.
+    pub fn poles(&self) -> Result<Vec<Complex64>, ModelError> {
+        eigenvalues(&self.a).ok_or(ModelError::Eigenvalues {
+            n_states: self.n_states(),
+        })
     }
 
     /// Largest real part of the eigenvalues of A \[rad/s\].
-    pub fn max_pole_real(&self) -> f64 {
-        self.poles()
+    pub fn max_pole_real(&self) -> Result<f64, ModelError> {
+        Ok(self
+            .poles()?
             .iter()
             .map(|l| l.re)
-            .fold(f64::NEG_INFINITY, f64::max)
+            .fold(f64::NEG_INFINITY, f64::max))
     }
 
     /// Index of a named output.
@@ -992,7 +1007,7 @@ pub fn fluid_memory(
         matrix_passivity_min_eig: min_eig,
         passive: true,
         n_states: n,
-        max_pole_real_rad_s: plant.max_pole_real(),
+        max_pole_real_rad_s: plant.max_pole_real()?,
         options: opts.clone(),
     };
     Ok((plant, report))

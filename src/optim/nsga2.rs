@@ -556,6 +556,16 @@ impl<'p, P: Problem> Nsga2<'p, P> {
                 ),
             ));
         }
+        if cp.state.population.len() != run.config.pop_size {
+            return Err(checkpoint_error(
+                &path,
+                format!(
+                    "holds a population of {} members, the run's size is {}",
+                    cp.state.population.len(),
+                    run.config.pop_size
+                ),
+            ));
+        }
         let apath = archive_path(&path);
         let atext = std::fs::read_to_string(&apath).map_err(|e| checkpoint_error(&apath, e))?;
         let mut archive = Vec::with_capacity(cp.archive_len);

@@ -42,8 +42,12 @@
 
 pub mod run;
 
-use crate::error::{in_range, positive, InvalidInput};
+use crate::error::{in_range, InvalidInput};
 use crate::hull::{Hull, HullFile, Hydrostatics};
+use crate::limits::{
+    FROUDE, GRAVITY_M_S2, KYY_OVER_LENGTH, MASS_OVER_DISPLACEMENT, SPEED_KN, SPEED_MPS,
+    WATER_DENSITY_KG_M3, WAVE_FREQUENCY_RAD_S,
+};
 use crate::units;
 use serde::{Deserialize, Serialize};
 
@@ -361,32 +365,48 @@ impl Scenario {
             })?,
             None => hull_from_file(hf, None).map_err(wrap)?,
         };
-        for (name, val) in [("mass_kg", hf.mass_kg), ("kyy_m", hf.kyy_m)] {
-            if let Some(x) = val {
-                positive(name, x).map_err(wrap)?;
-            }
-        }
         let l = hull.length_m();
         if let Some(x) = hf.lcg_m {
             in_range("lcg_m", x, 0.0, l).map_err(wrap)?;
         }
+        if let Some(k) = hf.kyy_m {
+            KYY_OVER_LENGTH
+                .check_relative("kyy_m", k, l, "L")
+                .map_err(wrap)?;
+        }
 
-        let rho = in_range("water.rho_kg_m3", file.water.rho_kg_m3, 500.0, 2000.0).map_err(SC)?;
+        let rho = WATER_DENSITY_KG_M3
+            .check("water.rho_kg_m3", file.water.rho_kg_m3)
+            .map_err(SC)?;
         let g = match file.water.g_m_s2 {
-            Some(g) => in_range("water.g_m_s2", g, 0.1, 30.0).map_err(SC)?,
+            Some(g) => GRAVITY_M_S2.check("water.g_m_s2", g).map_err(SC)?,
             None => units::G_M_S2,
         };
         let hs = hull.hydrostatics(rho, g);
+        let displaced = hs.displacement_kg;
+        let mass_check = |field: &str, m: f64| {
+            MASS_OVER_DISPLACEMENT.check_relative(
+                field,
+                m,
+                displaced,
+                &format!("the displaced mass {displaced:.6e} kg"),
+            )
+        };
+        if let Some(m) = hf.mass_kg {
+            mass_check("mass_kg", m).map_err(wrap)?;
+        }
         let mass = match v.mass_kg {
-            Some(m) => positive("vessel.mass_kg", m).map_err(SC)?,
-            None => hf.mass_kg.unwrap_or(hs.displacement_kg),
+            Some(m) => mass_check("vessel.mass_kg", m).map_err(SC)?,
+            None => hf.mass_kg.unwrap_or(displaced),
         };
         let lcg = match v.lcg_m {
             Some(x) => in_range("vessel.lcg_m", x, 0.0, l).map_err(SC)?,
             None => hf.lcg_m.unwrap_or(hs.lcb_m),
         };
         let kyy = match v.kyy_m {
-            Some(k) => in_range("vessel.kyy_m", k, 1e-9, l).map_err(SC)?,
+            Some(k) => KYY_OVER_LENGTH
+                .check_relative("vessel.kyy_m", k, l, "L")
+                .map_err(SC)?,
             None => hf.kyy_m.unwrap_or(0.25 * l),
         };
 
@@ -403,12 +423,23 @@ impl Scenario {
             )));
         }
         let speed = if let Some(f) = sp.froude {
-            units::speed_from_froude(in_range("speed.froude", f, 0.0, 3.0).map_err(SC)?, l, g)
+            let u = units::speed_from_froude(FROUDE.check("speed.froude", f).map_err(SC)?, l, g);
+            if u > SPEED_MPS.hi {
+                return Err(SC(InvalidInput::new(
+                    "speed.froude",
+                    f,
+                    format!(
+                        "a Froude number giving at most {} m/s on this hull (here {u:.2} m/s): {}",
+                        SPEED_MPS.hi, SPEED_MPS.meaning
+                    ),
+                )));
+            }
+            u
         } else if let Some(u) = sp.speed_mps {
-            in_range("speed.speed_mps", u, 0.0, 100.0).map_err(SC)?
+            SPEED_MPS.check("speed.speed_mps", u).map_err(SC)?
         } else {
             let kn = sp.speed_kn.unwrap_or(0.0);
-            units::knots_to_mps(in_range("speed.speed_kn", kn, 0.0, 200.0).map_err(SC)?)
+            units::knots_to_mps(SPEED_KN.check("speed.speed_kn", kn).map_err(SC)?)
         };
         let heading = units::deg_to_rad(
             in_range("heading_deg", file.heading_deg, -360.0, 360.0).map_err(SC)?,
@@ -477,6 +508,11 @@ fn count(
     Ok(n)
 }
 
+/// Most 2-D section solves of one database build, `stations × (frequencies +
+/// radiation_frequencies)` (the default grid needs 41 × 88 = 3,608; 100,000 take about half a
+/// minute on two cores at 16 panels per side).
+pub const MAX_SECTION_SOLVES: usize = 100_000;
+
 /// Wave frequency of wavelength `lambda` in deep water, `ω = sqrt(2πg/λ)`.
 pub fn omega_of_wavelength(lambda_m: f64, g: f64) -> f64 {
     (2.0 * std::f64::consts::PI * g / lambda_m).sqrt()
@@ -495,12 +531,23 @@ fn validate_hydro(h: Option<&HydroSpec>, l: f64, g: f64) -> Result<HydroSettings
         2,
         2000,
     )?;
+    if stations * (nf + nr) > MAX_SECTION_SOLVES {
+        return Err(InvalidInput::new(
+            "hydro.frequencies",
+            nf,
+            format!(
+                "at most {MAX_SECTION_SOLVES} section solves: hydro.stations × (hydro.frequencies + \
+                 hydro.radiation_frequencies) = {stations} × ({nf} + {nr}) = {} here",
+                stations * (nf + nr)
+            ),
+        ));
+    }
     let wmin = match h.omega_min_rad_s {
-        Some(w) => positive("hydro.omega_min_rad_s", w)?,
+        Some(w) => WAVE_FREQUENCY_RAD_S.check("hydro.omega_min_rad_s", w)?,
         None => omega_of_wavelength(6.0 * l, g),
     };
     let wmax = match h.omega_max_rad_s {
-        Some(w) => positive("hydro.omega_max_rad_s", w)?,
+        Some(w) => WAVE_FREQUENCY_RAD_S.check("hydro.omega_max_rad_s", w)?,
         None => omega_of_wavelength(0.3 * l, g),
     };
     if wmax <= wmin {
@@ -596,7 +643,7 @@ mod tests {
         let e = Scenario::new(&file(&bad), None).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "`vessel.hull.demihull.beam_m` = -0.3: expected a finite number > 0"
+            "`vessel.hull.demihull.beam_m` = -0.3: expected a number in [0.01, 60] m (demihull waterline beam)"
         );
         let bad = W3.replace("{\"froude\":0.3}", "{\"froude\":0.3,\"speed_kn\":3}");
         let e = Scenario::new(&file(&bad), None).unwrap_err();
@@ -607,5 +654,60 @@ mod tests {
         );
         let e = Scenario::new(&file(&bad), None).unwrap_err();
         assert!(e.to_string().contains("hydro.omega_min_rad_s"), "{e}");
+    }
+
+    /// Implausible numbers are refused at validation with the range of `crate::limits`.
+    #[test]
+    fn implausible_dimensions_are_refused_with_the_range() {
+        let err = |from: &str, to: &str| {
+            let bad = W3.replace(from, to);
+            assert_ne!(bad, W3, "{from} not in the test scenario");
+            Scenario::new(&file(&bad), None).unwrap_err().to_string()
+        };
+        let e = err("\"length_m\":3.0", "\"length_m\":3e9");
+        assert!(
+            e.contains("demihull.length_m") && e.contains("[0.5, 300] m"),
+            "{e}"
+        );
+        let e = err("\"draught_m\":0.1875", "\"draught_m\":0.9");
+        assert!(
+            e.contains("demihull.draught_m") && e.contains("= [0.005, 0.2] L"),
+            "{e}"
+        );
+        let e = err("{\"froude\":0.3}", "{\"speed_kn\":300}");
+        assert!(
+            e.contains("speed.speed_kn") && e.contains("[0, 77.75] kn"),
+            "{e}"
+        );
+        let e = err("\"rho_kg_m3\":1000", "\"rho_kg_m3\":1000,\"g_m_s2\":98.1");
+        assert!(
+            e.contains("water.g_m_s2") && e.contains("[9.7, 9.9]"),
+            "{e}"
+        );
+        // mass 10× the displaced mass, k_yy of 2 L
+        let e = err("\"alpha\":0.0}}}", "\"alpha\":0.0}},\"mass_kg\":780}");
+        assert!(
+            e.contains("vessel.mass_kg") && e.contains("displaced mass"),
+            "{e}"
+        );
+        let e = err("\"alpha\":0.0}}}", "\"alpha\":0.0}},\"kyy_m\":6}");
+        assert!(
+            e.contains("vessel.kyy_m") && e.contains("= [0.1, 0.5] L"),
+            "{e}"
+        );
+        let e = err("\"alpha\":0.0}}}", "\"alpha\":0.0}},\"spacing_m\":4}");
+        assert!(
+            e.contains("vessel.spacing_m") && e.contains("at most 1 L"),
+            "{e}"
+        );
+        // a section-solve count beyond the cap
+        let e = err(
+            "\"rho_kg_m3\":1000}",
+            "\"rho_kg_m3\":1000},\"hydro\":{\"stations\":401,\"frequencies\":2000}",
+        );
+        assert!(e.contains("section solves"), "{e}");
+        // within the ranges: the Wigley at its displaced mass
+        let ok = W3.replace("\"alpha\":0.0}}}", "\"alpha\":0.0}},\"mass_kg\":78}");
+        assert!(Scenario::new(&file(&ok), None).is_ok());
     }
 }

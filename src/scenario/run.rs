@@ -21,6 +21,7 @@ use crate::actuators::ActuatorSet;
 use crate::control::{Controller, ControllerConfig};
 use crate::error::{in_range, InvalidInput};
 use crate::hydro::HydroDatabase;
+use crate::limits::{DURATION_S, MAX_STEPS, TIME_STEP_S};
 use crate::model::{
     constant_coefficient, diagnose_instability, fluid_memory_targeted, FitOptions, FitReport,
     FrozenFrequency, MeasurePoint, ModelError, Plant, PLANT_R2_TARGET,
@@ -81,6 +82,32 @@ pub struct SimulationSpec {
 
 fn default_method() -> Method {
     Method::Exact
+}
+
+/// Check a simulated duration `duration_s` for the step `dt_s` (already checked): within
+/// [`DURATION_S`], at least one step, and at most [`MAX_STEPS`] steps. `field` names it in
+/// the error (`simulation.duration_s`, `--duration-s`).
+pub fn check_duration(field: &str, duration_s: f64, dt_s: f64) -> Result<f64, InvalidInput> {
+    let d = DURATION_S.check(field, duration_s)?;
+    if d < dt_s {
+        return Err(InvalidInput::new(
+            field,
+            d,
+            format!(">= the time step dt_s = {dt_s} s"),
+        ));
+    }
+    if d / dt_s > MAX_STEPS {
+        return Err(InvalidInput::new(
+            field,
+            d,
+            format!(
+                "at most {MAX_STEPS:e} steps of dt_s = {dt_s} s, i.e. <= {:.6e} s (a longer record: \
+                 a larger step, or several runs with different seeds)",
+                MAX_STEPS * dt_s
+            ),
+        ));
+    }
+    Ok(d)
 }
 
 /// The validated time-domain settings of a scenario.
@@ -149,15 +176,8 @@ impl RunSettings {
         controller
             .build(&actuators.infos())
             .map_err(|e| e.within("controller"))?;
-        let duration_s = in_range("simulation.duration_s", sim.duration_s, 1e-6, 1e7)?;
-        let dt_s = in_range("simulation.dt_s", sim.dt_s, 1e-6, 10.0)?;
-        if dt_s > duration_s {
-            return Err(InvalidInput::new(
-                "simulation.dt_s",
-                dt_s,
-                format!("<= simulation.duration_s ({duration_s})"),
-            ));
-        }
+        let dt_s = TIME_STEP_S.check("simulation.dt_s", sim.dt_s)?;
+        let duration_s = check_duration("simulation.duration_s", sim.duration_s, dt_s)?;
         let ramp_s = in_range("simulation.ramp_s", sim.ramp_s, 0.0, duration_s)?;
         let lcg = scenario.vessel.lcg_m;
         let bow_x_m = match sim.bow_x_m {
@@ -345,4 +365,22 @@ pub fn prepare_run(
         hook,
         sim,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duration_is_bounded_in_time_and_in_steps() {
+        assert_eq!(check_duration("d", 600.0, 0.01).unwrap(), 600.0);
+        let e = check_duration("simulation.duration_s", 1e7, 0.01).unwrap_err();
+        assert!(e.to_string().contains("[0.01, 86400] s"), "{e}");
+        // one day at the smallest step is 8.64e8 steps: beyond the cap
+        let e = check_duration("--duration-s", 86_400.0, 1e-4).unwrap_err();
+        assert!(e.to_string().contains("at most 1e8 steps"), "{e}");
+        let e = check_duration("d", 0.05, 0.1).unwrap_err();
+        assert!(e.to_string().contains(">= the time step"), "{e}");
+        assert!(check_duration("d", f64::NAN, 0.01).is_err());
+    }
 }

@@ -315,7 +315,15 @@ fn check_step_with(
             });
         }
     }
-    let eig = eig.unwrap_or_else(|| plant.a.complex_eigenvalues().iter().copied().collect());
+    let eig = match eig {
+        Some(e) => e,
+        None => crate::model::expm::eigenvalues(&plant.a).ok_or_else(|| {
+            StepError::Invalid(format!(
+                "the eigenvalues of the {}-state plant matrix did not converge (entries out of any physical range?)",
+                plant.a.nrows()
+            ))
+        })?,
+    };
     if rk4 {
         for l in eig.iter() {
             let z = *l * h;

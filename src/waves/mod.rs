@@ -88,7 +88,10 @@ pub use field::{
 pub use phasor::{PhasorBank, WaveChannel};
 pub use spectrum::{IttcPeriod, JonswapNormalisation, Spectrum};
 
-use crate::error::{finite, positive, InvalidInput};
+use crate::error::{finite, in_range, InvalidInput};
+use crate::limits::{
+    WAVELENGTH_M, WAVELENGTH_OVER_LENGTH, WAVE_AMPLITUDE_M, WAVE_FREQUENCY_RAD_S, WAVE_PERIOD_S,
+};
 
 /// Start-up ramp on the wave forcing, `R(t) = ½(1 + cos(π + π t/t_r))` for `t < t_r` and 1
 /// after (the WEC-Sim form, timedomain.md §1.1; about 5 peak periods is common). Multiply the
@@ -109,6 +112,10 @@ pub fn ramp_factor(t_s: f64, ramp_s: f64) -> f64 {
 pub const DEFAULT_COMPONENTS: usize = 200;
 /// Fraction of m0 the default band captures.
 pub const DEFAULT_ENERGY_FRACTION: f64 = 0.995;
+
+/// Most wave components of one irregular sea (200 resolve a spectrum well; the cost of a run
+/// grows with the count).
+pub const MAX_COMPONENTS: usize = 10_000;
 
 fn default_heading_deg() -> f64 {
     180.0
@@ -309,7 +316,7 @@ impl Sea {
             | SeaConfig::Ittc { heading_deg, .. }
             | SeaConfig::Jonswap { heading_deg, .. } => *heading_deg,
         };
-        let heading_rad = finite("heading_deg", heading_deg)?.to_radians();
+        let heading_rad = in_range("heading_deg", heading_deg, -360.0, 360.0)?.to_radians();
         let kind = match cfg {
             SeaConfig::Regular {
                 amplitude_m,
@@ -320,7 +327,7 @@ impl Sea {
                 phase_deg,
                 ..
             } => {
-                let amplitude = positive("amplitude_m", *amplitude_m)?;
+                let amplitude = WAVE_AMPLITUDE_M.check("amplitude_m", *amplitude_m)?;
                 let given = [
                     wavelength_over_length.is_some(),
                     wavelength_m.is_some(),
@@ -335,7 +342,7 @@ impl Sea {
                     ));
                 }
                 let omega = if let Some(r) = wavelength_over_length {
-                    let r = positive("wavelength_over_length", *r)?;
+                    let r = WAVELENGTH_OVER_LENGTH.check("wavelength_over_length", *r)?;
                     let l = match ship_length_m {
                         Some(l) if l.is_finite() && l > 0.0 => l,
                         _ => {
@@ -348,12 +355,12 @@ impl Sea {
                     };
                     (g * std::f64::consts::TAU / (r * l)).sqrt()
                 } else if let Some(lam) = wavelength_m {
-                    let lam = positive("wavelength_m", *lam)?;
+                    let lam = WAVELENGTH_M.check("wavelength_m", *lam)?;
                     (g * std::f64::consts::TAU / lam).sqrt()
                 } else if let Some(w) = omega_rad_s {
-                    positive("omega_rad_s", *w)?
+                    WAVE_FREQUENCY_RAD_S.check("omega_rad_s", *w)?
                 } else {
-                    let t = positive("period_s", period_s.unwrap_or(f64::NAN))?;
+                    let t = WAVE_PERIOD_S.check("period_s", period_s.unwrap_or(f64::NAN))?;
                     std::f64::consts::TAU / t
                 };
                 let phase = finite("phase_deg", *phase_deg)?.to_radians();
@@ -483,20 +490,20 @@ fn irregular(
     omega_max: Option<f64>,
     spacing: Spacing,
 ) -> Result<SeaKind, InvalidInput> {
-    if !(1..=100_000).contains(&components) {
+    if !(1..=MAX_COMPONENTS).contains(&components) {
         return Err(InvalidInput::new(
             "components",
             components,
-            "an integer in [1, 100000]",
+            format!("an integer in [1, {MAX_COMPONENTS}] (wave components of one sea)"),
         ));
     }
     let (lo_default, hi_default) = spectrum.energy_band(DEFAULT_ENERGY_FRACTION);
     let lo = match omega_min {
-        Some(w) => positive("omega_min_rad_s", w)?,
+        Some(w) => WAVE_FREQUENCY_RAD_S.check("omega_min_rad_s", w)?,
         None => lo_default,
     };
     let hi = match omega_max {
-        Some(w) => positive("omega_max_rad_s", w)?,
+        Some(w) => WAVE_FREQUENCY_RAD_S.check("omega_max_rad_s", w)?,
         None => hi_default,
     };
     if hi <= lo {

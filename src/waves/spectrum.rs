@@ -3,7 +3,8 @@
 //! All three are one-sided spectra of the elevation `S(ω)` \[m² s/rad\] over the absolute
 //! (earth-fixed) circular frequency ω \[rad/s\], with `m_n = ∫ ω^n S(ω) dω`, `Hs = 4 sqrt(m0)`.
 
-use crate::error::{positive, InvalidInput};
+use crate::error::InvalidInput;
+use crate::limits::{HS_M, WAVE_PERIOD_S};
 
 /// The period that fixes an ITTC two-parameter spectrum together with Hs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +62,7 @@ impl Spectrum {
     /// `S(ω) = 8.1e-3 g²/ω⁵ exp(−3.11/(Hs² ω⁴))` (Zhu & Ma 2020, Eq. 19). Its constants assume
     /// g = 9.81 m/s²; `4 sqrt(m0)` is then 1.0013 Hs.
     pub fn pierson_moskowitz(hs_m: f64, g: f64) -> Result<Self, InvalidInput> {
-        let hs = positive("hs_m", hs_m)?;
+        let hs = HS_M.check("hs_m", hs_m)?;
         Ok(Self::Bretschneider {
             hs,
             a: 8.1e-3 * g * g,
@@ -75,18 +76,18 @@ impl Spectrum {
     /// `B = (2π/(Γ(3/4) T1))⁴` (= 691.3/T1⁴). The ITTC (1978) tables round these to
     /// 1949/T0⁴, 495/Tz⁴ and 691/T1⁴ (as in MSS `waveSpectrum.m`); the difference is < 0.2 %.
     pub fn ittc(hs_m: f64, period: IttcPeriod) -> Result<Self, InvalidInput> {
-        let hs = positive("hs_m", hs_m)?;
+        let hs = HS_M.check("hs_m", hs_m)?;
         let b = match period {
             IttcPeriod::Peak(tp) => {
-                let tp = positive("tp_s", tp)?;
+                let tp = WAVE_PERIOD_S.check("tp_s", tp)?;
                 1.25 * (std::f64::consts::TAU / tp).powi(4)
             }
             IttcPeriod::ZeroCrossing(tz) => {
-                let tz = positive("tz_s", tz)?;
+                let tz = WAVE_PERIOD_S.check("tz_s", tz)?;
                 16.0 * std::f64::consts::PI.powi(3) / tz.powi(4)
             }
             IttcPeriod::Mean(t1) => {
-                let t1 = positive("t1_s", t1)?;
+                let t1 = WAVE_PERIOD_S.check("t1_s", t1)?;
                 (std::f64::consts::TAU / (GAMMA_3_4 * t1)).powi(4)
             }
         };
@@ -104,8 +105,8 @@ impl Spectrum {
         gamma: f64,
         normalisation: JonswapNormalisation,
     ) -> Result<Self, InvalidInput> {
-        let hs = positive("hs_m", hs_m)?;
-        let tp = positive("tp_s", tp_s)?;
+        let hs = HS_M.check("hs_m", hs_m)?;
+        let tp = WAVE_PERIOD_S.check("tp_s", tp_s)?;
         let gamma = crate::error::in_range("gamma", gamma, 1.0, 10.0)?;
         let omega_p = std::f64::consts::TAU / tp;
         let mut s = Self::Jonswap {

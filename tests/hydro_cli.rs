@@ -286,3 +286,68 @@ fn bad_input_exits_2_naming_file_field_and_range() {
         &["first:last:count"],
     );
 }
+
+/// The lines starting with `warning:` on stderr.
+fn warning_lines(o: &Output) -> Vec<String> {
+    stderr(o)
+        .lines()
+        .filter(|l| l.starts_with("warning:"))
+        .map(str::to_string)
+        .collect()
+}
+
+/// `rao scenarios/wigley3.json` and the README's main command print at most one line per
+/// warning kind of the database (each naming its count and what it means), and `--verbose`
+/// prints every warning.
+#[test]
+fn database_warnings_print_one_line_per_kind() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let d = tempfile::tempdir().unwrap();
+    let kinds = 6; // ridecontrol::hydro::WarningKind has six variants
+    let w3 = root.join("scenarios/wigley3.json");
+    let w3 = w3.to_str().unwrap();
+    let o = run(d.path(), &["rao", w3]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let lines = warning_lines(&o);
+    assert!(!lines.is_empty() && lines.len() <= kinds, "{lines:#?}");
+    let mut unique = lines.clone();
+    unique.dedup();
+    assert_eq!(unique, lines);
+    for l in &lines {
+        assert!(
+            l.contains(" section solves at ") && l.contains(" rad/s"),
+            "a count and the frequencies: {l}"
+        );
+    }
+    // the default grid: 81 points from lambda/L 0.5 to 3, uniform in wave frequency
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 81 + 3);
+    let v = run(d.path(), &["rao", w3, "--verbose"]);
+    assert!(warning_lines(&v).len() > lines.len());
+
+    let main = root.join("scenarios/wpc_sea_state5_rcs.json");
+    let main = main.to_str().unwrap();
+    let o = run(d.path(), &["run", main, "--duration-s", "2", "--no-log"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let lines = warning_lines(&o);
+    assert!(lines.len() <= kinds, "{lines:#?}");
+    for l in lines.iter().filter(|l| l.contains("(waves of ")) {
+        assert!(
+            l.contains("% of the sea's variance]"),
+            "weighted by the sea: {l}"
+        );
+    }
+    let db_path = d.path().join("main.json");
+    let h = run(
+        d.path(),
+        &["hydro", main, "--out", db_path.to_str().unwrap()],
+    );
+    assert_eq!(h.status.code(), Some(0), "{}", stderr(&h));
+    let db: HydroDatabase =
+        serde_json::from_str(&std::fs::read_to_string(&db_path).unwrap()).unwrap();
+    assert_eq!(lines.len(), db.warning_summary.len());
+    let v = run(
+        d.path(),
+        &["run", main, "--duration-s", "2", "--no-log", "-v"],
+    );
+    assert_eq!(warning_lines(&v).len(), db.warnings.len());
+}

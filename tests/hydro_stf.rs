@@ -368,3 +368,64 @@ fn radiation_tail_stops_where_panels_no_longer_resolve() {
     assert_eq!(w.len(), 1, "{:?}", db.warnings);
     assert!(w[0].contains("most sections fail"), "{}", w[0]);
 }
+
+/// The warnings are summarised by kind: one entry per kind, counting the lines and the
+/// distinct (station, frequency) solves, with the wave frequencies of encounter-grid kinds.
+#[test]
+fn warning_summary_counts_each_kind_once() {
+    use ridecontrol::hydro::WarningKind;
+    let s = scenario(0.0, 180.0, 0.9);
+    let om = [1.0, 2.0, 3.0, 3.5, 4.0, 5.0];
+    let band = SyntheticSections {
+        flag_between_rad_s: Some((2.5, 3.25)),
+    };
+    let db = build_database_at(&s, &band, &om).unwrap();
+    let stations = s
+        .vessel
+        .hull
+        .stations(s.hydro.stations, s.hydro.panels_per_side)
+        .iter()
+        .filter(|st| !st.is_empty())
+        .count();
+    let kinds: Vec<WarningKind> = db.warning_summary.iter().map(|w| w.kind).collect();
+    let mut sorted = kinds.clone();
+    sorted.sort();
+    sorted.dedup();
+    assert_eq!(kinds, sorted, "one entry per kind, in kind order");
+    let total: usize = db.warning_summary.iter().map(|w| w.warnings).sum();
+    assert_eq!(total, db.warnings.len(), "{:?}", db.warnings);
+    let repaired = db
+        .warning_summary
+        .iter()
+        .find(|w| w.kind == WarningKind::EnergyCheckRepaired)
+        .expect("the flagged encounter frequency is repaired");
+    // ω = 3 at zero speed: every station flagged once (the same solve is reused by the
+    // zero-speed grid, where the frequency is dropped instead: most sections failed)
+    assert_eq!(repaired.warnings, 1);
+    assert_eq!(repaired.section_solves, stations);
+    assert_eq!(repaired.wave_omega_rad_s, Some([3.0, 3.0]));
+    assert!(
+        repaired
+            .message
+            .starts_with(&format!("{stations} section solves at 3.00 rad/s")),
+        "{}",
+        repaired.message
+    );
+    assert!(db
+        .warning_summary
+        .iter()
+        .any(|w| w.kind == WarningKind::RadiationFrequencyDropped && w.wave_omega_rad_s.is_none()));
+    // printed: one line per kind, or every warning with --verbose
+    assert_eq!(db.warning_lines(false).len(), db.warning_summary.len());
+    assert_eq!(db.warning_lines(true), db.warnings);
+    // no zero-speed grid: no radiation warnings, no radiation data
+    let mut s0 = s.clone();
+    s0.hydro.radiation_frequencies = 0;
+    let db0 = build_database_at(&s0, &band, &om).unwrap();
+    assert!(db0.radiation.is_empty());
+    assert!(db0
+        .warning_summary
+        .iter()
+        .all(|w| w.kind == WarningKind::EnergyCheckRepaired));
+    assert_eq!(db0.a33, db.a33);
+}

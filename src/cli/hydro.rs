@@ -126,14 +126,6 @@ pub fn run(args: HydroArgs) -> CmdResult {
         dt,
         out.display()
     );
-    for w in db.warnings.iter().take(5) {
-        eprintln!("warning: {w}");
-    }
-    if db.warnings.len() > 5 {
-        eprintln!(
-            "warning: ... {} more in the database",
-            db.warnings.len() - 5
-        );
-    }
+    super::print_database_warnings(&db);
     Ok(())
 }

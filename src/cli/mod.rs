@@ -24,8 +24,60 @@ use std::process::ExitCode;
 #[derive(Debug, Parser)]
 #[command(name = "ridecontrol", version, about, long_about = None)]
 pub struct Cli {
+    /// Print every warning of the hydrodynamic database (by frequency and station) instead of
+    /// one line per kind (hydro, rao, run, model, stability, tune, optimize, compare).
+    #[arg(long, short, global = true)]
+    verbose: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// `--verbose` of this invocation (set once in [`main`]).
+static VERBOSE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Print the warnings of a hydrodynamic database to stderr: one line per kind with its count
+/// and what it means for the result, or every warning with `--verbose`.
+pub fn print_database_warnings(db: &ridecontrol::hydro::HydroDatabase) {
+    print_database_warnings_in_sea(db, None);
+}
+
+/// [`print_database_warnings`] for a run in the sea `field`: each kind about encounter
+/// frequencies also says which share of the sea's wave variance lies at the wave frequencies
+/// concerned.
+pub fn print_database_warnings_in_sea(
+    db: &ridecontrol::hydro::HydroDatabase,
+    field: Option<&ridecontrol::waves::WaveField>,
+) {
+    let verbose = VERBOSE.load(std::sync::atomic::Ordering::Relaxed);
+    let summarised = !verbose && !db.warning_summary.is_empty();
+    for (i, line) in db.warning_lines(verbose).into_iter().enumerate() {
+        let share = match (summarised, field) {
+            (true, Some(f)) => db.warning_summary[i]
+                .wave_omega_rad_s
+                .map(|[lo, hi]| {
+                    let var =
+                        |c: &&ridecontrol::waves::WaveComponent| 0.5 * c.amplitude * c.amplitude;
+                    let total: f64 = f.components.iter().map(|c| var(&c)).sum();
+                    let inside: f64 = f
+                        .components
+                        .iter()
+                        .filter(|c| c.omega >= lo * (1.0 - 1e-9) && c.omega <= hi * (1.0 + 1e-9))
+                        .map(|c| var(&c))
+                        .sum();
+                    if total > 0.0 {
+                        format!(
+                            " [this run's waves there: {:.2}% of the sea's variance]",
+                            100.0 * inside / total
+                        )
+                    } else {
+                        String::new()
+                    }
+                })
+                .unwrap_or_default(),
+            _ => String::new(),
+        };
+        eprintln!("warning: {line}{share}");
+    }
 }
 
 /// The commands.
@@ -84,6 +136,7 @@ pub type CmdResult = Result<(), Failure>;
 /// Parse the command line, run the command, map the outcome to an exit code.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    VERBOSE.store(cli.verbose, std::sync::atomic::Ordering::Relaxed);
     let result: CmdResult = match cli.command {
         Command::Inspect(args) => inspect::run(&args),
         Command::Hydro(a) => hydro::run(a),

@@ -47,6 +47,7 @@ pub fn run(args: ModelArgs) -> CmdResult {
     let (_text, _file, scenario, run) = load_run(&args.scenario, None, None, None)?;
     check_overwrite(&args.export, args.force)?;
     let db = super::hydro::compute(&scenario)?;
+    super::print_database_warnings(&db);
     let field = run.sea.realise(run.seed, db.speed_mps);
     let (plant, _hull, report) = build_plants(&db, &run, &field).map_err(|e| {
         Failure::runtime(anyhow!(

@@ -107,6 +107,7 @@ pub(super) fn load_scenario_and_database(
             Failure::Input(e) | Failure::Runtime(e) => e,
         })?,
     };
+    super::print_database_warnings(&db);
     Ok((value, file, db))
 }
 

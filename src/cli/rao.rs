@@ -30,7 +30,9 @@ pub enum Format {
 pub struct RaoArgs {
     /// Scenario file (JSON).
     pub scenario: PathBuf,
-    /// Grid of wavelength over waterline length, `first:last:count` [default 0.5:3.0:26].
+    /// Grid of wavelength over waterline length, `first:last:count`, uniform in λ/L
+    /// [default: λ/L 0.5 to 3.0 in 81 points uniform in wave frequency, which resolves the
+    /// peaks and the short-wave end].
     #[arg(long)]
     pub wavelength_over_length: Option<String>,
     /// Grid of wave frequencies [rad/s], `first:last:count`.
@@ -74,6 +76,27 @@ fn parse_grid(option: &str, text: &str) -> Result<Vec<f64>> {
     })
 }
 
+/// The default grid: λ/L from [`DEFAULT_LAMBDA_OVER_L`].0 to .1 in [`DEFAULT_POINTS`] points
+/// uniform in wave frequency, listed with increasing λ/L. A grid uniform in λ/L crowds the
+/// long waves and leaves the short ones coarse (ω ∝ λ^-1/2: 26 points over 0.5-3 step the
+/// Wigley III's encounter frequency by 1.7 rad/s below λ/L = 1, across its heave and pitch
+/// peaks); uniform in ω the step is 0.05 ω(λ = 0.5 L) and the same everywhere.
+fn default_grid(omega_of: impl Fn(f64) -> f64) -> Vec<f64> {
+    let (hi, lo) = (
+        omega_of(DEFAULT_LAMBDA_OVER_L.0),
+        omega_of(DEFAULT_LAMBDA_OVER_L.1),
+    );
+    (0..DEFAULT_POINTS)
+        .map(|i| hi + (lo - hi) * i as f64 / (DEFAULT_POINTS - 1) as f64)
+        .collect()
+}
+
+/// λ/L range of the default grid.
+const DEFAULT_LAMBDA_OVER_L: (f64, f64) = (0.5, 3.0);
+
+/// Points of the default grid.
+const DEFAULT_POINTS: usize = 81;
+
 #[derive(Clone, Copy)]
 enum Axis {
     Lambda,
@@ -95,7 +118,10 @@ fn phase_deg(c: num_complex::Complex64) -> f64 {
 
 /// Run `rao`.
 pub fn run(args: RaoArgs) -> CmdResult {
-    let scenario = load_scenario(&args.scenario)?;
+    let mut scenario = load_scenario(&args.scenario)?;
+    // RAOs need the encounter-frequency coefficients only: no zero-speed radiation grid (it
+    // serves the time-domain kernel fits)
+    scenario.hydro.radiation_frequencies = 0;
     let g = scenario.water.g_m_s2;
     let l = scenario.vessel.hull.length_m();
     let (axis, omegas) = if let Some(t) = &args.omega_rad_s {
@@ -118,17 +144,14 @@ pub fn run(args: RaoArgs) -> CmdResult {
         }
         (Axis::OmegaE, om)
     } else {
-        let text = args
-            .wavelength_over_length
-            .clone()
-            .unwrap_or_else(|| "0.5:3.0:26".into());
-        let r = parse_grid("wavelength-over-length", &text)?;
-        (
-            Axis::Lambda,
-            r.iter()
-                .map(|r| (2.0 * std::f64::consts::PI * g / (r * l)).sqrt())
-                .collect(),
-        )
+        let omega_of = |r: f64| (2.0 * std::f64::consts::PI * g / (r * l)).sqrt();
+        match &args.wavelength_over_length {
+            Some(text) => {
+                let r = parse_grid("wavelength-over-length", text)?;
+                (Axis::Lambda, r.iter().map(|&r| omega_of(r)).collect())
+            }
+            None => (Axis::Lambda, default_grid(omega_of)),
+        }
     };
     if let Some(p) = &args.plot {
         check_overwrite(p, args.force)?;
@@ -136,9 +159,7 @@ pub fn run(args: RaoArgs) -> CmdResult {
     let db = build_database_at(&scenario, &FrankSections::default(), &omegas)
         .map_err(Failure::runtime)?;
     let pts = raos(&db);
-    for w in &db.warnings {
-        eprintln!("warning: {w}");
-    }
+    super::print_database_warnings(&db);
     print_points(&pts, args.format);
     if let Some(p) = &args.plot {
         let svg = plot_svg(&pts, axis, &scenario.name).map_err(Failure::runtime)?;

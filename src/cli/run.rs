@@ -254,6 +254,8 @@ pub fn run(args: RunArgs) -> CmdResult {
     let path = &args.scenario;
     let (text, file, scenario, run) = load_run(path, args.duration_s, args.seed, args.log_every)?;
     let db = compute(&scenario)?;
+    let sea = run.sea.realise(run.seed, scenario.speed_mps);
+    super::print_database_warnings_in_sea(&db, Some(&sea));
     let log_on = !args.no_log;
     let prepared = prepare_run(&db, &run, None, log_on).map_err(|e| prep_failure(e, path))?;
     let mut hook = prepared.hook;

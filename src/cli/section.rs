@@ -133,6 +133,7 @@ struct Row {
     f3_abs_n_m2: f64,
     energy_residual: f64,
     haskind_residual: f64,
+    excitation_residual: f64,
     flags: Vec<String>,
 }
 
@@ -321,12 +322,14 @@ pub fn run(args: SectionArgs) -> CmdResult {
                 f3_abs_n_m2: f.norm(),
                 energy_residual: s.energy_residual,
                 haskind_residual: s.haskind_residual,
+                excitation_residual: s.excitation_residual,
                 flags: s
                     .flags
                     .iter()
                     .map(|f| match f {
                         SolveFlag::EnergyMismatch { .. } => "energy_mismatch".to_string(),
                         SolveFlag::HaskindMismatch { .. } => "haskind_mismatch".to_string(),
+                        SolveFlag::ExcitationMismatch { .. } => "excitation_mismatch".to_string(),
                     })
                     .collect(),
             }
@@ -361,10 +364,10 @@ pub fn run(args: SectionArgs) -> CmdResult {
 }
 
 fn csv(out: &Output) -> String {
-    let mut s = String::from("omega_rad_s,xi,a33_kg_m,b33_kg_m_s,b33_far_field_kg_m_s,f3_re_n_m2,f3_im_n_m2,f3_abs_n_m2,energy_residual,haskind_residual,flags\n");
+    let mut s = String::from("omega_rad_s,xi,a33_kg_m,b33_kg_m_s,b33_far_field_kg_m_s,f3_re_n_m2,f3_im_n_m2,f3_abs_n_m2,energy_residual,haskind_residual,excitation_residual,flags\n");
     for r in &out.frequencies {
         s += &format!(
-            "{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.omega_rad_s,
             r.xi,
             r.a33_kg_m,
@@ -375,6 +378,7 @@ fn csv(out: &Output) -> String {
             r.f3_abs_n_m2,
             r.energy_residual,
             r.haskind_residual,
+            r.excitation_residual,
             r.flags.join(";")
         );
     }
@@ -398,7 +402,7 @@ fn table(out: &Output) -> String {
         CONVENTION
     );
     s += &format!(
-        "{:>12} {:>8} {:>13} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9}  flags\n",
+        "{:>12} {:>8} {:>13} {:>13} {:>13} {:>13} {:>13} {:>9} {:>9} {:>10}  flags\n",
         "omega_rad_s",
         "xi",
         "a33_kg_m",
@@ -407,12 +411,13 @@ fn table(out: &Output) -> String {
         "f3_im_n_m2",
         "f3_abs_n_m2",
         "energy",
-        "haskind"
+        "haskind",
+        "excitation"
     );
     for r in &out.frequencies {
         s += &format!(
-            "{:>12.5} {:>8.4} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>9.2e} {:>9.2e}  {}\n",
-            r.omega_rad_s, r.xi, r.a33_kg_m, r.b33_kg_m_s, r.f3_re_n_m2, r.f3_im_n_m2, r.f3_abs_n_m2, r.energy_residual, r.haskind_residual, r.flags.join(",")
+            "{:>12.5} {:>8.4} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e} {:>9.2e} {:>9.2e} {:>10.2e}  {}\n",
+            r.omega_rad_s, r.xi, r.a33_kg_m, r.b33_kg_m_s, r.f3_re_n_m2, r.f3_im_n_m2, r.f3_abs_n_m2, r.energy_residual, r.haskind_residual, r.excitation_residual, r.flags.join(",")
         );
     }
     s

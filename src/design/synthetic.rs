@@ -181,6 +181,7 @@ pub fn model_wpc_database(froude: f64) -> HydroDatabase {
         warnings: vec![
             "synthetic database: made-up sectional coefficients, not a strip-theory result".into(),
         ],
+        warning_summary: vec![],
     };
     for (&w, &we) in omega.iter().zip(&omega_e) {
         let si = integrals(&f, rho, g, we.abs());
@@ -254,6 +255,7 @@ pub fn constant_coefficient_database(
         radiation: vec![],
         a_infinite: None,
         warnings: vec![],
+        warning_summary: vec![],
     }
 }
 

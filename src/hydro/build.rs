@@ -24,7 +24,11 @@
 //! one, and STF's normalisation ρω0ω∫ψ3 changes sign with ω).
 //! Encounter frequencies with |ω_e| < 10⁻³ ω are lifted to that bound, with a warning.
 //!
-//! The zero-speed radiation grid runs from 0.05·min|ω_e| up to at most 4·max|ω_e|:
+//! The warnings carry a kind ([`WarningKind`]) and are summarised by kind in
+//! `warning_summary` (count, distinct section solves, frequencies, what it means), which is
+//! what the CLI prints; `warnings` keeps every line.
+//!
+//! The zero-speed radiation grid (none when `radiation_frequencies` is 0) runs from 0.05·min|ω_e| up to at most 4·max|ω_e|:
 //! `radiation_frequencies` geometrically spaced points in the two tails (half below
 //! min|ω_e|, half above max|ω_e|) plus every encounter frequency |ω_e| (whose radiation
 //! solves are reused, so only the tails cost extra solves). A grid frequency at which more
@@ -47,7 +51,10 @@
 
 use super::section::{froude_krylov_section, SectionModel, SectionResult, SectionWave};
 use super::stf::{stf_excitation, stf_table, strip_integrals, trapezoid_weights};
-use super::{HydroDatabase, StripIntegrals, CONVENTIONS, DATABASE_FORMAT_VERSION};
+use super::{
+    HydroDatabase, StripIntegrals, WarningKind, WarningSummary, CONVENTIONS,
+    DATABASE_FORMAT_VERSION,
+};
 use crate::scenario::Scenario;
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -243,7 +250,7 @@ pub fn build_database_at<S: SectionModel>(
     let x: Vec<f64> = stations.iter().map(|s| s.x_rel).collect();
     let w = trapezoid_weights(&x);
     let ns = stations.len();
-    let mut warnings = Vec::new();
+    let mut warnings = Notes::default();
 
     // encounter frequencies
     let nf = omegas_rad_s.len();
@@ -254,9 +261,14 @@ pub fn build_database_at<S: SectionModel>(
         let we = om - k * u * beta.cos();
         let floor = 1e-3 * om;
         let mag = if we.abs() < floor {
-            warnings.push(format!(
-                "omega = {om:.4} rad/s: encounter frequency {we:.3e} rad/s lifted to {floor:.3e} rad/s (|omega_e| too small for strip theory)"
-            ));
+            warnings.push(
+                WarningKind::EncounterFrequencyLifted,
+                om,
+                Vec::new(),
+                format!(
+                    "omega = {om:.4} rad/s: encounter frequency {we:.3e} rad/s lifted to {floor:.3e} rad/s (|omega_e| too small for strip theory)"
+                ),
+            );
             floor
         } else {
             we.abs()
@@ -309,158 +321,175 @@ pub fn build_database_at<S: SectionModel>(
         &solve_omega,
         &order,
         "encounter",
+        Some(omegas_rad_s),
         &mut warnings,
     );
 
-    // zero-speed radiation grid: tails below and above the encounter range, plus the
-    // encounter frequencies themselves (whose radiation solves are reused)
-    let lo = solve_omega.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = solve_omega.iter().copied().fold(0.0, f64::max);
-    let n_low = settings.radiation_frequencies / 2;
-    let n_high = settings.radiation_frequencies - n_low;
-    let low = radiation_grid(0.05 * lo, lo, n_low + 1);
-    let high = radiation_grid(hi, 4.0 * hi, n_high + 1);
-    let nonempty = stations.iter().filter(|s| !s.empty()).count();
-    let solve_tail = |freqs: &[f64]| -> Result<Vec<Vec<SectionResult>>, HydroError> {
-        let jobs: Vec<(usize, usize)> = (0..ns)
-            .flat_map(|i| (0..freqs.len()).map(move |j| (i, j)))
+    // zero-speed radiation grid (none when `radiation_frequencies` is 0: a database for the
+    // frequency domain only, such as the RAOs)
+    let radiation: Vec<StripIntegrals> = if settings.radiation_frequencies == 0 {
+        Vec::new()
+    } else {
+        // zero-speed radiation grid: tails below and above the encounter range, plus the
+        // encounter frequencies themselves (whose radiation solves are reused)
+        let lo = solve_omega.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = solve_omega.iter().copied().fold(0.0, f64::max);
+        let n_low = settings.radiation_frequencies / 2;
+        let n_high = settings.radiation_frequencies - n_low;
+        let low = radiation_grid(0.05 * lo, lo, n_low + 1);
+        let high = radiation_grid(hi, 4.0 * hi, n_high + 1);
+        let nonempty = stations.iter().filter(|s| !s.empty()).count();
+        let solve_tail = |freqs: &[f64]| -> Result<Vec<Vec<SectionResult>>, HydroError> {
+            let jobs: Vec<(usize, usize)> = (0..ns)
+                .flat_map(|i| (0..freqs.len()).map(move |j| (i, j)))
+                .collect();
+            let solved: Vec<Result<SectionResult, HydroError>> = jobs
+                .par_iter()
+                .map(|&(i, j)| solve_station(solver, &stations[i], freqs[j], None, rho, g))
+                .collect();
+            let mut out = vec![Vec::with_capacity(freqs.len()); ns];
+            for (&(i, _), r) in jobs.iter().zip(solved) {
+                out[i].push(r?);
+            }
+            Ok(out)
+        };
+        // strip-integrated b0 = Σ w_i b33_i over the unflagged sections (the stopping test only)
+        let b0_of = |col: &dyn Fn(usize) -> SectionResult| -> f64 {
+            (0..ns)
+                .map(col)
+                .zip(w.iter())
+                .filter(|(r, _)| !r.flagged)
+                .map(|(r, wi)| wi * r.b33)
+                .sum()
+        };
+        let mut b0_peak = (0..nf)
+            .map(|j| b0_of(&|i| sec_raw[i][j]))
+            .fold(0.0, f64::max);
+        let mut tail_sec = solve_tail(&low[..n_low])?;
+        b0_peak = (0..n_low)
+            .map(|j| b0_of(&|i| tail_sec[i][j]))
+            .fold(b0_peak, f64::max);
+        // Upper tail, solved in increasing batches; it stops at the first frequency where B(ω)
+        // has decayed to TAIL_DECAY of its peak (the time-domain fits need no more), or where
+        // most sections fail the energy check (the panels no longer resolve the waves: every
+        // higher frequency would be dropped too, and these are the most expensive solves).
+        let high_all = &high[1..];
+        let mut tails: Vec<f64> = low[..n_low].to_vec();
+        let mut stop: Option<(f64, bool)> = None;
+        // B(ω)/peak at the highest frequency the panels resolve (so far: the highest encounter
+        // frequency)
+        let mut resolved_ratio = order
+            .last()
+            .map(|&j| b0_of(&|i| sec_raw[i][j]) / b0_peak)
+            .unwrap_or(f64::NAN);
+        let mut next = 0;
+        while stop.is_none() && next < high_all.len() {
+            let batch = &high_all[next..(next + TAIL_BATCH).min(high_all.len())];
+            let res = solve_tail(batch)?;
+            for (j, &om) in batch.iter().enumerate() {
+                tails.push(om);
+                for i in 0..ns {
+                    tail_sec[i].push(res[i][j]);
+                }
+                next += 1;
+                let bad = (0..ns).filter(|&i| res[i][j].flagged).count();
+                let unresolved = 2 * bad > nonempty;
+                let b0 = b0_of(&|i| res[i][j]);
+                if unresolved {
+                    stop = Some((resolved_ratio, true));
+                    break;
+                }
+                resolved_ratio = b0 / b0_peak;
+                if b0 <= TAIL_DECAY * b0_peak {
+                    stop = Some((resolved_ratio, false));
+                    break;
+                }
+            }
+        }
+        if let (Some((ratio, unresolved)), true) = (stop, next < high_all.len()) {
+            warnings.push(WarningKind::RadiationGridStopped, tails[tails.len() - 1], Vec::new(), format!(
+                "zero-speed radiation grid stops at omega = {:.4} rad/s ({}); {} higher tail frequencies up to {:.4} rad/s not solved",
+                tails[tails.len() - 1],
+                if unresolved {
+                    format!("most sections fail the energy check there; B(omega) of the sections passing it at the frequency below is {:.1}% of its peak", 100.0 * ratio)
+                } else {
+                    format!("B(omega) has decayed to {:.2}% of its peak", 100.0 * ratio)
+                },
+                high_all.len() - next,
+                high_all[high_all.len() - 1]
+            ));
+        }
+        // merged increasing grid: (frequency, source) with source Err(tail index) or Ok(encounter)
+        let mut merged: Vec<(f64, Result<usize, usize>)> = Vec::new();
+        merged.extend((0..n_low).map(|t| (tails[t], Err(t))));
+        for &j in &order {
+            let w = solve_omega[j];
+            if merged.last().is_none_or(|&(p, _)| w > p * (1.0 + 1e-12)) {
+                merged.push((w, Ok(j)));
+            }
+        }
+        merged.extend((n_low..tails.len()).map(|t| (tails[t], Err(t))));
+        let grid: Vec<f64> = merged.iter().map(|m| m.0).collect();
+        let nr = grid.len();
+        let rsec: Vec<Vec<SectionResult>> = (0..ns)
+            .map(|i| {
+                merged
+                    .iter()
+                    .map(|m| match m.1 {
+                        Ok(j) => SectionResult {
+                            f_diffraction: Complex64::new(0.0, 0.0),
+                            ..sec_raw[i][j]
+                        },
+                        Err(t) => tail_sec[i][t],
+                    })
+                    .collect()
+            })
             .collect();
-        let solved: Vec<Result<SectionResult, HydroError>> = jobs
-            .par_iter()
-            .map(|&(i, j)| solve_station(solver, &stations[i], freqs[j], None, rho, g))
+        // Drop radiation frequencies where most sections failed the energy check (the panels are
+        // too coarse for such short waves): interpolating them from far-away frequencies would
+        // feed the time-domain fits invented values. The rest are repaired as usual.
+        let keep: Vec<usize> = (0..nr)
+            .filter(|&j| {
+                let bad = (0..ns).filter(|&i| rsec[i][j].flagged).count();
+                let drop = 2 * bad > nonempty;
+                if drop {
+                    warnings.push(
+                        WarningKind::RadiationFrequencyDropped,
+                        grid[j],
+                        Vec::new(),
+                        format!(
+                            "zero-speed radiation omega = {:.4} rad/s: {bad} of {nonempty} sections failed the energy check; frequency dropped from `radiation`",
+                            grid[j]
+                        ),
+                    );
+                }
+                !drop
+            })
             .collect();
-        let mut out = vec![Vec::with_capacity(freqs.len()); ns];
-        for (&(i, _), r) in jobs.iter().zip(solved) {
-            out[i].push(r?);
-        }
-        Ok(out)
+        let grid: Vec<f64> = keep.iter().map(|&j| grid[j]).collect();
+        let mut rsec: Vec<Vec<SectionResult>> = rsec
+            .into_iter()
+            .map(|v| keep.iter().map(|&j| v[j]).collect())
+            .collect();
+        let nr = grid.len();
+        let rorder: Vec<usize> = (0..nr).collect();
+        flag_repair_and_warn(
+            &mut rsec,
+            &stations,
+            &grid,
+            &rorder,
+            "zero-speed radiation",
+            None,
+            &mut warnings,
+        );
+        (0..nr)
+            .map(|j| {
+                let a: Vec<f64> = (0..ns).map(|i| rsec[i][j].a33).collect();
+                let b: Vec<f64> = (0..ns).map(|i| rsec[i][j].b33).collect();
+                strip_integrals(grid[j], &x, &w, &a, &b)
+            })
+            .collect()
     };
-    // strip-integrated b0 = Σ w_i b33_i over the unflagged sections (the stopping test only)
-    let b0_of = |col: &dyn Fn(usize) -> SectionResult| -> f64 {
-        (0..ns)
-            .map(col)
-            .zip(w.iter())
-            .filter(|(r, _)| !r.flagged)
-            .map(|(r, wi)| wi * r.b33)
-            .sum()
-    };
-    let mut b0_peak = (0..nf)
-        .map(|j| b0_of(&|i| sec_raw[i][j]))
-        .fold(0.0, f64::max);
-    let mut tail_sec = solve_tail(&low[..n_low])?;
-    b0_peak = (0..n_low)
-        .map(|j| b0_of(&|i| tail_sec[i][j]))
-        .fold(b0_peak, f64::max);
-    // Upper tail, solved in increasing batches; it stops at the first frequency where B(ω)
-    // has decayed to TAIL_DECAY of its peak (the time-domain fits need no more), or where
-    // most sections fail the energy check (the panels no longer resolve the waves: every
-    // higher frequency would be dropped too, and these are the most expensive solves).
-    let high_all = &high[1..];
-    let mut tails: Vec<f64> = low[..n_low].to_vec();
-    let mut stop: Option<(f64, bool)> = None;
-    // B(ω)/peak at the highest frequency the panels resolve
-    let mut resolved_ratio = f64::NAN;
-    let mut next = 0;
-    while stop.is_none() && next < high_all.len() {
-        let batch = &high_all[next..(next + TAIL_BATCH).min(high_all.len())];
-        let res = solve_tail(batch)?;
-        for (j, &om) in batch.iter().enumerate() {
-            tails.push(om);
-            for i in 0..ns {
-                tail_sec[i].push(res[i][j]);
-            }
-            next += 1;
-            let bad = (0..ns).filter(|&i| res[i][j].flagged).count();
-            let unresolved = 2 * bad > nonempty;
-            let b0 = b0_of(&|i| res[i][j]);
-            if unresolved {
-                stop = Some((resolved_ratio, true));
-                break;
-            }
-            resolved_ratio = b0 / b0_peak;
-            if b0 <= TAIL_DECAY * b0_peak {
-                stop = Some((resolved_ratio, false));
-                break;
-            }
-        }
-    }
-    if let (Some((ratio, unresolved)), true) = (stop, next < high_all.len()) {
-        warnings.push(format!(
-            "zero-speed radiation grid stops at omega = {:.4} rad/s ({}); {} higher tail frequencies up to {:.4} rad/s not solved",
-            tails[tails.len() - 1],
-            if unresolved {
-                format!("most sections fail the energy check there; B(omega) of the sections passing it at the frequency below is {:.1}% of its peak", 100.0 * ratio)
-            } else {
-                format!("B(omega) has decayed to {:.2}% of its peak", 100.0 * ratio)
-            },
-            high_all.len() - next,
-            high_all[high_all.len() - 1]
-        ));
-    }
-    // merged increasing grid: (frequency, source) with source Err(tail index) or Ok(encounter)
-    let mut merged: Vec<(f64, Result<usize, usize>)> = Vec::new();
-    merged.extend((0..n_low).map(|t| (tails[t], Err(t))));
-    for &j in &order {
-        let w = solve_omega[j];
-        if merged.last().is_none_or(|&(p, _)| w > p * (1.0 + 1e-12)) {
-            merged.push((w, Ok(j)));
-        }
-    }
-    merged.extend((n_low..tails.len()).map(|t| (tails[t], Err(t))));
-    let grid: Vec<f64> = merged.iter().map(|m| m.0).collect();
-    let nr = grid.len();
-    let rsec: Vec<Vec<SectionResult>> = (0..ns)
-        .map(|i| {
-            merged
-                .iter()
-                .map(|m| match m.1 {
-                    Ok(j) => SectionResult {
-                        f_diffraction: Complex64::new(0.0, 0.0),
-                        ..sec_raw[i][j]
-                    },
-                    Err(t) => tail_sec[i][t],
-                })
-                .collect()
-        })
-        .collect();
-    // Drop radiation frequencies where most sections failed the energy check (the panels are
-    // too coarse for such short waves): interpolating them from far-away frequencies would
-    // feed the time-domain fits invented values. The rest are repaired as usual.
-    let keep: Vec<usize> = (0..nr)
-        .filter(|&j| {
-            let bad = (0..ns).filter(|&i| rsec[i][j].flagged).count();
-            let drop = 2 * bad > nonempty;
-            if drop {
-                warnings.push(format!(
-                    "zero-speed radiation omega = {:.4} rad/s: {bad} of {nonempty} sections failed the energy check; frequency dropped from `radiation`",
-                    grid[j]
-                ));
-            }
-            !drop
-        })
-        .collect();
-    let grid: Vec<f64> = keep.iter().map(|&j| grid[j]).collect();
-    let mut rsec: Vec<Vec<SectionResult>> = rsec
-        .into_iter()
-        .map(|v| keep.iter().map(|&j| v[j]).collect())
-        .collect();
-    let nr = grid.len();
-    let rorder: Vec<usize> = (0..nr).collect();
-    flag_repair_and_warn(
-        &mut rsec,
-        &stations,
-        &grid,
-        &rorder,
-        "zero-speed radiation",
-        &mut warnings,
-    );
-    let radiation: Vec<StripIntegrals> = (0..nr)
-        .map(|j| {
-            let a: Vec<f64> = (0..ns).map(|i| rsec[i][j].a33).collect();
-            let b: Vec<f64> = (0..ns).map(|i| rsec[i][j].b33).collect();
-            strip_integrals(grid[j], &x, &w, &a, &b)
-        })
-        .collect();
 
     // assembly
     let mut db = HydroDatabase {
@@ -493,8 +522,10 @@ pub fn build_database_at<S: SectionModel>(
         f5: Vec::with_capacity(nf),
         radiation,
         a_infinite: None,
-        warnings,
+        warnings: Vec::new(),
+        warning_summary: Vec::new(),
     };
+    (db.warnings, db.warning_summary) = warnings.finish();
     let a_inf: Option<Vec<f64>> = stations
         .iter()
         .map(|st| match &st.solver {
@@ -555,18 +586,21 @@ fn flag_repair_and_warn<P>(
     freqs: &[f64],
     order: &[usize],
     grid_name: &str,
-    warnings: &mut Vec<String>,
+    wave_omegas: Option<&[f64]>,
+    warnings: &mut Notes,
 ) {
-    let mut suspect: Vec<Vec<f64>> = vec![Vec::new(); freqs.len()];
+    // the zero-speed grid (no waves) uses a33 and b33 only: no excitation-check warnings
+    let warn_excitation = wave_omegas.is_some();
+    let mut suspect: Vec<Vec<usize>> = vec![Vec::new(); freqs.len()];
     for (i, s) in sec.iter().enumerate() {
         for (j, r) in s.iter().enumerate() {
-            if r.suspect && !r.flagged {
-                suspect[j].push(stations[i].x_hull);
+            if warn_excitation && r.suspect && !r.flagged {
+                suspect[j].push(i);
             }
         }
     }
-    let mut per_freq: Vec<Vec<f64>> = vec![Vec::new(); freqs.len()];
-    let mut unrepaired: Vec<Vec<f64>> = vec![Vec::new(); freqs.len()];
+    let mut per_freq: Vec<Vec<usize>> = vec![Vec::new(); freqs.len()];
+    let mut unrepaired: Vec<Vec<usize>> = vec![Vec::new(); freqs.len()];
     for (i, s) in sec.iter_mut().enumerate() {
         let flagged: Vec<usize> = (0..s.len()).filter(|&j| s[j].flagged).collect();
         if flagged.is_empty() {
@@ -575,38 +609,202 @@ fn flag_repair_and_warn<P>(
         let fixed = repair_flagged(s, freqs, order);
         for j in flagged {
             if fixed.contains(&j) {
-                per_freq[j].push(stations[i].x_hull);
+                per_freq[j].push(i);
             } else {
-                unrepaired[j].push(stations[i].x_hull);
+                unrepaired[j].push(i);
                 s[j].flagged = false;
             }
         }
     }
+    let x_of = |ids: &[usize]| -> Vec<f64> { ids.iter().map(|&i| stations[i].x_hull).collect() };
+    let keys = |ids: &[usize], w: f64| -> Vec<(usize, u64)> {
+        ids.iter().map(|&i| (i, w.to_bits())).collect()
+    };
     for &j in order {
+        let w = freqs[j];
+        let wave = wave_omegas.map(|o| o[j]);
         if !per_freq[j].is_empty() {
-            warnings.push(format!(
-                "{grid_name} omega = {:.4} rad/s: {} section(s) failed the energy check (x = {}); replaced by interpolation in frequency from the nearest unflagged frequencies",
-                freqs[j],
-                per_freq[j].len(),
-                list_x(&per_freq[j])
-            ));
+            warnings.push_at(
+                WarningKind::EnergyCheckRepaired,
+                w,
+                wave,
+                keys(&per_freq[j], w),
+                format!(
+                    "{grid_name} omega = {w:.4} rad/s: {} section(s) failed the energy check (x = {}); replaced by interpolation in frequency from the nearest unflagged frequencies",
+                    per_freq[j].len(),
+                    list_x(&x_of(&per_freq[j]))
+                ),
+            );
         }
         if !suspect[j].is_empty() {
-            warnings.push(format!(
-                "{grid_name} omega = {:.4} rad/s: {} section(s) failed the beam-sea Haskind check but passed the energy check (x = {}); values used (strip theory uses the Haskind form)",
-                freqs[j],
-                suspect[j].len(),
-                list_x(&suspect[j])
-            ));
+            warnings.push_at(
+                WarningKind::ExcitationCheck,
+                w,
+                wave,
+                keys(&suspect[j], w),
+                format!(
+                    "{grid_name} omega = {w:.4} rad/s: {} section(s) passed the energy check but their wave excitation differs from the direct beam-sea scattering solve by more than the tolerance (x = {}); values used",
+                    suspect[j].len(),
+                    list_x(&x_of(&suspect[j]))
+                ),
+            );
         }
         if !unrepaired[j].is_empty() {
-            warnings.push(format!(
-                "{grid_name} omega = {:.4} rad/s: {} section(s) failed the energy check with no unflagged frequency on both sides or within 20% (x = {}); flagged values used",
-                freqs[j],
-                unrepaired[j].len(),
-                list_x(&unrepaired[j])
-            ));
+            warnings.push_at(
+                WarningKind::EnergyCheckKept,
+                w,
+                wave,
+                keys(&unrepaired[j], w),
+                format!(
+                    "{grid_name} omega = {w:.4} rad/s: {} section(s) failed the energy check with no unflagged frequency on both sides or within 20% (x = {}); flagged values used",
+                    unrepaired[j].len(),
+                    list_x(&x_of(&unrepaired[j]))
+                ),
+            );
         }
+    }
+}
+
+/// The warnings of one build, in the order they arose, with their kind, frequency and the
+/// (station, frequency) section solves concerned.
+#[derive(Default)]
+struct Notes(Vec<Note>);
+
+/// One warning: kind, oscillation frequency, wave frequency (encounter grid), section solves
+/// concerned, text.
+struct Note {
+    kind: WarningKind,
+    omega: f64,
+    wave_omega: Option<f64>,
+    solves: Vec<(usize, u64)>,
+    text: String,
+}
+
+impl Notes {
+    fn push(
+        &mut self,
+        kind: WarningKind,
+        omega_rad_s: f64,
+        solves: Vec<(usize, u64)>,
+        text: String,
+    ) {
+        self.push_at(kind, omega_rad_s, None, solves, text);
+    }
+
+    fn push_at(
+        &mut self,
+        kind: WarningKind,
+        omega_rad_s: f64,
+        wave_omega_rad_s: Option<f64>,
+        solves: Vec<(usize, u64)>,
+        text: String,
+    ) {
+        self.0.push(Note {
+            kind,
+            omega: omega_rad_s,
+            wave_omega: wave_omega_rad_s,
+            solves,
+            text,
+        });
+    }
+
+    /// The warning lines and their summary by kind (kinds in [`WarningKind`] order; a section
+    /// solve reused on both grids counts once).
+    fn finish(self) -> (Vec<String>, Vec<WarningSummary>) {
+        use std::collections::{BTreeMap, BTreeSet};
+        #[derive(Default)]
+        struct Group {
+            count: usize,
+            solves: BTreeSet<(usize, u64)>,
+            band: Option<(f64, f64)>,
+            wave_band: Option<(f64, f64)>,
+            texts: Vec<String>,
+        }
+        let widen = |b: Option<(f64, f64)>, w: f64| match b {
+            None => Some((w, w)),
+            Some((lo, hi)) => Some((lo.min(w), hi.max(w))),
+        };
+        let mut by_kind: BTreeMap<WarningKind, Group> = BTreeMap::new();
+        for n in &self.0 {
+            let e = by_kind.entry(n.kind).or_default();
+            e.count += 1;
+            e.solves.extend(n.solves.iter().copied());
+            e.band = widen(e.band, n.omega);
+            if let Some(w) = n.wave_omega {
+                e.wave_band = widen(e.wave_band, w);
+            }
+            e.texts.push(n.text.clone());
+        }
+        let range = |(lo, hi): (f64, f64)| {
+            if hi > lo * (1.0 + 1e-9) {
+                format!("{lo:.2}-{hi:.2} rad/s")
+            } else {
+                format!("{lo:.2} rad/s")
+            }
+        };
+        let summary = by_kind
+            .into_iter()
+            .map(|(kind, g)| {
+                let n = g.solves.len();
+                let count = g.count;
+                let (lo, hi) = g.band.unwrap_or((f64::NAN, f64::NAN));
+                let band = match g.wave_band {
+                    Some(wb) => format!("{} (waves of {})", range((lo, hi)), range(wb)),
+                    None => range((lo, hi)),
+                };
+                let texts = g.texts;
+                let message = match kind {
+                    WarningKind::EncounterFrequencyLifted => format!(
+                        "{count} wave frequenc{} at {band} meet the ship at |omega_e| < 0.001 omega; \
+                         |omega_e| lifted to that bound (strip theory has no meaning so close to omega_e = 0)",
+                        if count == 1 { "y" } else { "ies" }
+                    ),
+                    WarningKind::EnergyCheckRepaired => format!(
+                        "{n} section solve{} at {band} failed the energy check (panels too coarse for \
+                         these short waves, or an irregular frequency); replaced by interpolation in \
+                         frequency from the same stations' good frequencies",
+                        plural(n)
+                    ),
+                    WarningKind::EnergyCheckKept => format!(
+                        "{n} section solve{} at {band} failed the energy check with no good frequency \
+                         within 20% to interpolate from; their values are used and are uncertain \
+                         beyond the 1% check",
+                        plural(n)
+                    ),
+                    WarningKind::ExcitationCheck => format!(
+                        "{n} section solve{} at {band} passed the energy check but their wave \
+                         excitation differs from the direct scattering solve by more than 1% (panels \
+                         coarse for these short waves); values kept",
+                        plural(n)
+                    ),
+                    WarningKind::RadiationFrequencyDropped => format!(
+                        "{count} zero-speed radiation frequenc{} at {band} left out of the radiation \
+                         grid (most sections failed the energy check there); the kernel fits use the \
+                         other frequencies and the infinite-frequency limit",
+                        if count == 1 { "y" } else { "ies" }
+                    ),
+                    WarningKind::RadiationGridStopped => texts.join("; "),
+                };
+                WarningSummary {
+                    kind,
+                    warnings: count,
+                    section_solves: n,
+                    omega_min_rad_s: lo,
+                    omega_max_rad_s: hi,
+                    wave_omega_rad_s: g.wave_band.map(|(a, b)| [a, b]),
+                    message,
+                }
+            })
+            .collect();
+        (self.0.into_iter().map(|n| n.text).collect(), summary)
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
     }
 }
 

@@ -111,8 +111,85 @@ pub struct HydroDatabase {
     /// written before this field existed, or when the section solver has no such limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub a_infinite: Option<[f64; 3]>,
-    /// Warnings from the solver (flagged frequencies, etc.); empty when all checks passed.
+    /// Warnings from the solver (flagged frequencies, etc.), one line each with the frequency
+    /// and the stations; empty when all checks passed.
     pub warnings: Vec<String>,
+    /// The warnings summarised by kind: one entry per [`WarningKind`] present, with the count,
+    /// the frequencies concerned and what it means for the result (the line the CLI prints).
+    /// Absent in files written before this field existed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warning_summary: Vec<WarningSummary>,
+}
+
+/// What a database warning is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WarningKind {
+    /// A wave frequency met an encounter frequency |ω_e| below 10⁻³ ω (strip theory has no
+    /// meaning there); |ω_e| was lifted to that bound.
+    EncounterFrequencyLifted,
+    /// Section solves failed the energy check (pressure damping ≠ far-field damping: panels
+    /// too coarse for the wave length, or an irregular frequency) and were replaced by
+    /// interpolation in frequency between the same station's good frequencies.
+    EnergyCheckRepaired,
+    /// Section solves failed the energy check with no good frequency near enough to
+    /// interpolate from; their values were used.
+    EnergyCheckKept,
+    /// Section solves passed the energy check, but the wave excitation strip theory uses (the
+    /// near-field Haskind form) differs from the direct scattering solve by more than the
+    /// tolerance (1 %): panels coarse for such short waves. Values used.
+    ExcitationCheck,
+    /// Zero-speed radiation frequencies at which most sections failed the energy check were
+    /// left out of the radiation grid.
+    RadiationFrequencyDropped,
+    /// The upper tail of the zero-speed radiation grid stopped early (B(ω) decayed, or the
+    /// panels no longer resolve the waves).
+    RadiationGridStopped,
+}
+
+/// The warnings of one [`WarningKind`] in a database.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WarningSummary {
+    /// The kind.
+    pub kind: WarningKind,
+    /// Entries of this kind in `warnings`.
+    pub warnings: usize,
+    /// (Station, frequency) section solves concerned (0 for kinds about whole frequencies).
+    pub section_solves: usize,
+    /// Frequencies concerned (encounter or radiation-grid frequencies): lowest \[rad/s\].
+    pub omega_min_rad_s: f64,
+    /// Highest frequency concerned \[rad/s\].
+    pub omega_max_rad_s: f64,
+    /// For warnings on the encounter grid: the lowest and highest absolute wave frequency ω
+    /// whose encounter frequency is concerned \[rad/s\] (to weigh the warning by a sea's
+    /// spectrum); absent for the zero-speed radiation grid only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_omega_rad_s: Option<[f64; 2]>,
+    /// One line: the count, the frequencies and what it means for the result.
+    pub message: String,
+}
+
+impl HydroDatabase {
+    /// The lines to show a user about the warnings: one per kind (the summary), or with
+    /// `verbose` every warning. A database without a summary (written before it existed, or
+    /// by another provider) gives one line with its warning count, or every warning with
+    /// `verbose`.
+    pub fn warning_lines(&self, verbose: bool) -> Vec<String> {
+        if verbose || (self.warning_summary.is_empty() && self.warnings.len() <= 1) {
+            return self.warnings.clone();
+        }
+        if self.warning_summary.is_empty() {
+            return vec![format!(
+                "{} warnings from the hydrodynamic solver (--verbose lists them)",
+                self.warnings.len()
+            )];
+        }
+        self.warning_summary
+            .iter()
+            .map(|s| s.message.clone())
+            .collect()
+    }
 }
 
 /// The conventions sentence written into every database.

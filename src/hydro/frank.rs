@@ -4,12 +4,15 @@
 //! Rankine integrals) and solved at every frequency. A solve is **flagged** (not used; the
 //! database builder interpolates it from neighbouring frequencies and warns) when the energy
 //! check failed ([`strip::SolveFlag::EnergyMismatch`], an irregular frequency or a broken
-//! radiation solution). When only the beam-sea direct-scattering vs Haskind check failed
-//! ([`strip::SolveFlag::HaskindMismatch`]) the radiation solution is sound (energy balance
-//! holds) and strip theory uses the Haskind form, not the direct scattering solve: the values
-//! are used and the solve is marked `suspect` (the database warns). On Wigley III with 16
-//! panels per side this happens above ω ≈ 6 rad/s on the fine end sections (short beam-sea
-//! waves over coarse panels).
+//! radiation solution). When the energy check passed but the excitation check failed
+//! ([`strip::SolveFlag::ExcitationMismatch`]: the near-field Haskind force strip theory uses
+//! differs from the direct beam-sea scattering solve by more than the tolerance) the values
+//! are used and the solve is marked `suspect` (the database warns): the panels are coarse for
+//! such short waves. On Wigley III with 16 panels per side this happens from ω ≈ 10 rad/s
+//! (up to 2.5 % at 14 rad/s). The far-field Haskind check
+//! ([`strip::SolveFlag::HaskindMismatch`]) tests the far-field amplitude, which the database
+//! does not use (it fails from 6 rad/s there, first-order convergence); it is reported by the
+//! `section` command, not by the database.
 //!
 //! The sectional diffraction force of `strip` is `ρgk∫ψ3(...)dl = ρω0²∫ψ3(...)dl` (ψ3 per
 //! unit velocity at the solve frequency ω). STF 1970 write `h3 = ω0∫(iN3 − N2 sin β)ψ3 dl`
@@ -79,7 +82,7 @@ impl SectionModel for FrankSections {
             suspect: s
                 .flags
                 .iter()
-                .any(|f| !matches!(f, strip::SolveFlag::EnergyMismatch { .. })),
+                .any(|f| matches!(f, strip::SolveFlag::ExcitationMismatch { .. })),
         })
     }
 

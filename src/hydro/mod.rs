@@ -31,7 +31,10 @@ pub mod section;
 pub mod stf;
 
 pub use build::{build_database, build_database_at, radiation_grid, HydroError, TAIL_DECAY};
-pub use database::{HydroDatabase, StripIntegrals, CONVENTIONS, DATABASE_FORMAT_VERSION};
+pub use database::{
+    HydroDatabase, StripIntegrals, WarningKind, WarningSummary, CONVENTIONS,
+    DATABASE_FORMAT_VERSION,
+};
 pub use frank::FrankSections;
 pub use interaction::{interaction_criterion, InteractionCriterion, MIN_GAP_ROUND_TRIPS};
 pub use rao::{motion, omega_from_encounter, raos, RaoPoint};

@@ -40,9 +40,10 @@ pub struct SectionResult {
     /// True when the radiation solution failed its energy check (pressure damping ≠
     /// far-field damping, typically an irregular frequency): the values must not be used.
     pub flagged: bool,
-    /// True when another self-check failed although the energy check passed (the Frank
-    /// solver's beam-sea direct-scattering vs Haskind check, which fails first on short waves
-    /// over coarse panels): the values are used, with a warning.
+    /// True when the check of the wave excitation failed although the energy check passed
+    /// (the Frank solver's near-field Haskind excitation against its direct beam-sea
+    /// scattering solve, which fails first on short waves over coarse panels): the values are
+    /// used, with a warning.
     pub suspect: bool,
 }
 

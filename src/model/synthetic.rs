@@ -300,6 +300,7 @@ impl SyntheticHull {
                 .collect(),
             a_infinite: None,
             warnings: vec![],
+            warning_summary: vec![],
         };
         for &w in omega_rad_s {
             let k = w * w / self.g_m_s2;

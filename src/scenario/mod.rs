@@ -163,7 +163,8 @@ pub struct HydroSpec {
     /// encounter range (half below it, down to 0.05·min|ω_e|, half above, up to 4·max|ω_e|;
     /// the upper tail stops early where B(ω) has decayed to 1% of its peak or the panels no
     /// longer resolve the waves); the grid also holds every encounter frequency. 2..=2000
-    /// (default 48).
+    /// (default 48). (The library also takes 0 in [`HydroSettings`]: no zero-speed grid, a
+    /// database for the frequency domain only, as `ridecontrol rao` builds.)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radiation_frequencies: Option<usize>,
     /// Twin-hull interaction in the 2-D sections: `true` (default when absent: both
@@ -232,7 +233,8 @@ pub struct HydroSettings {
     pub panels_per_side: usize,
     /// Wave frequencies ω [rad/s], increasing.
     pub omegas_rad_s: Vec<f64>,
-    /// Number of extra zero-speed radiation frequencies (tails of the grid).
+    /// Number of extra zero-speed radiation frequencies (tails of the grid); 0: no zero-speed
+    /// grid at all (a database for the frequency domain only).
     pub radiation_frequencies: usize,
     /// Hull interaction in the twin sections (resolved: `"auto"` already decided).
     pub interaction: bool,

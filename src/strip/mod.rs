@@ -4,7 +4,7 @@
 //! at once (twin-hull sections with hydrodynamic interaction), by the Frank close-fit source
 //! method with the deep-water pulsating-source Green function in closed form
 //! ([`green`], [`e1`]), an interior Ohmatsu lid against irregular frequencies, and two
-//! self-checks on every solve (energy and Haskind). Lewis forms ([`lewis`]) serve as a test
+//! self-checks on every solve (energy, far-field Haskind, excitation). Lewis forms ([`lewis`]) serve as a test
 //! oracle and a built-in shape.
 //!
 //! ## How strip theory uses it
@@ -58,7 +58,9 @@
 //! - With the lid, the far-field amplitude (hence the Haskind residual) converges with a larger
 //!   first-order constant at high frequency (semicircle ξ = ω²R/g = 3: 2.7 % at 64 panels,
 //!   1.5 % at 128, 0.8 % at 256). A Haskind flag alone means "panels too coarse for this
-//!   frequency"; the ψ3-based excitation agrees with the direct scattering solve much better.
+//!   frequency"; the ψ3-based excitation agrees with the direct scattering solve much better,
+//!   and that comparison is the excitation check ([`SolveFlag::ExcitationMismatch`]), the one
+//!   that concerns the values strip theory uses.
 //! - Symmetric sections (a monohull, or a catamaran pair about y = 0; any single contour about
 //!   its own centre line) are solved on half the panels. A catamaran station of 2 × 16 panels
 //!   plus lids costs ~0.2 ms per frequency on one core; 40 stations × 60 frequencies ~0.5 s of

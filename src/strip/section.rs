@@ -22,7 +22,13 @@
 //!   `(ρω/2)(|H+|² + |H−|²)`, `H± = ∫σ e^{νζ} e^{∓iνη} dl`;
 //! - Haskind: the direct beam-sea (β = +90°) Froude-Krylov + diffraction heave force
 //!   `−iωρ ∫(φ0 + φD) n_z dl` against the 2-D Haskind force `−ρ g H−` (Green's second
-//!   identity between ψ3 and the incident wave, closed at y = ±∞).
+//!   identity between ψ3 and the incident wave, closed at y = ±∞);
+//! - excitation: the same direct force against the near-field Haskind form
+//!   `f_FK + ρgk∫ψ3(n_z + i n_y)e^{kz+iky}dl` of [`HeaveSolution::excitation`], the form the
+//!   strip-theory database uses. The far-field H− converges slowly (first order, large
+//!   constant at short waves: Wigley III sections at 16 panels per side fail the 1 % Haskind
+//!   check from ω ≈ 6 rad/s, up to 2.7 % at 8 rad/s, while the near-field form agrees with
+//!   the scattering solve within 0.8 % there), so this is the check of the values used.
 
 use super::contour::{signed_area, validate_contours, Contour};
 use super::green::{
@@ -51,7 +57,7 @@ pub struct SectionOptions {
     /// length of the contour (at least 2): a finer lid does not make the solution more
     /// accurate (the lid's error is set by the body panels), it only costs time.
     pub lid_panels: Option<usize>,
-    /// Relative tolerance of the energy and Haskind checks (default 0.01).
+    /// Relative tolerance of the energy, Haskind and excitation checks (default 0.01).
     pub check_tolerance: f64,
 }
 
@@ -78,6 +84,12 @@ pub enum SolveFlag {
     /// The direct beam-sea heave force and the 2-D Haskind force disagree.
     HaskindMismatch {
         /// The residual, see [`HeaveSolution::haskind_residual`].
+        residual: f64,
+    },
+    /// The direct beam-sea heave force and the near-field (ψ3) excitation that strip theory
+    /// uses disagree.
+    ExcitationMismatch {
+        /// The residual, see [`HeaveSolution::excitation_residual`].
         residual: f64,
     },
 }
@@ -188,8 +200,19 @@ pub struct HeaveSolution {
     /// The same force from the 2-D Haskind relation, conj(−ρ g H−) [N/m²].
     pub beam_force_haskind: Complex64,
     /// `|direct − haskind| / max(|direct|, |haskind|, 0.01 ρ g B)`, B = total waterline breadth.
+    /// The far-field amplitude H− converges to first order in the panel length with a large
+    /// constant at short waves, so this residual is mainly a measure of H−, which only the
+    /// energy check's far-field damping uses.
     pub haskind_residual: f64,
-    /// Failed checks (empty when both residuals are within `check_tolerance`).
+    /// The same beam-sea force from the near-field Haskind relation strip theory uses,
+    /// [`HeaveSolution::excitation`] at β = +90° and ω0 = ω (Froude-Krylov + ρgk∫ψ3(...)dl)
+    /// [N/m²].
+    pub beam_force_near_field: Complex64,
+    /// `|direct − near_field| / max(|direct|, |near_field|, 0.01 ρ g B)`: the check of the
+    /// excitation the strip-theory database uses against an independent boundary-value
+    /// problem (the scattering solve).
+    pub excitation_residual: f64,
+    /// Failed checks (empty when every residual is within `check_tolerance`).
     pub flags: Vec<SolveFlag>,
     body: Arc<Vec<Panel>>,
     /// ψ3 per body panel (per unit heave velocity, internal e^{−iωt}).
@@ -378,7 +401,7 @@ impl SectionSolver {
                 residual: haskind_residual,
             });
         }
-        Ok(HeaveSolution {
+        let mut sol = HeaveSolution {
             omega_rad_s,
             rho_kg_m3,
             g_m_s2,
@@ -389,10 +412,27 @@ impl SectionSolver {
             beam_force_direct: direct.conj(),
             beam_force_haskind: haskind.conj(),
             haskind_residual,
+            beam_force_near_field: Complex64::new(0.0, 0.0),
+            excitation_residual: 0.0,
             flags,
             body: Arc::clone(&self.body),
             psi3,
-        })
+        };
+        let near = sol.excitation(omega, 0.5 * PI).total();
+        let x_scale = sol
+            .beam_force_direct
+            .norm()
+            .max(near.norm())
+            .max(0.01 * rho_kg_m3 * g_m_s2 * self.breadth_m);
+        let excitation_residual = (sol.beam_force_direct - near).norm() / x_scale;
+        if excitation_residual.is_nan() || excitation_residual > self.opts.check_tolerance {
+            sol.flags.push(SolveFlag::ExcitationMismatch {
+                residual: excitation_residual,
+            });
+        }
+        sol.beam_force_near_field = near;
+        sol.excitation_residual = excitation_residual;
+        Ok(sol)
     }
 
     /// [`SectionSolver::solve`] at several frequencies, in parallel (rayon); results in the

@@ -302,10 +302,10 @@ fn bench_plant_step(c: &mut Criterion) {
     g.finish();
 }
 
-/// Set-up of the issue-3 run (`scenarios/wpc_sea_state5_rcs.json`, 30-state fluid-memory
+/// Set-up of the main closed-loop run (`scenarios/wpc_sea_state5_rcs.json`, 30-state fluid-memory
 /// plant with the surfaces' terms, 200 components, 20 s ramp: 200 plain + 600 ramp
-/// sinusoids): `Simulation::new` as each `issue3` iteration calls it, and the exact stepper
-/// alone in its modal and its dense form (`setup_issue3/…`). The strip-theory database and
+/// sinusoids): `Simulation::new` as each `wpc_rcs_1200s` iteration of `benches/sim.rs` calls it, and the exact stepper
+/// alone in its modal and its dense form (`setup_wpc_rcs/…`). The strip-theory database and
 /// the fit are built once, untimed.
 fn bench_setup(c: &mut Criterion) {
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
@@ -316,7 +316,7 @@ fn bench_setup(c: &mut Criterion) {
     run.plant = PlantChoice::FluidMemory;
     let prepared = prepare_run(&db, &run, None, false).expect("prepared run");
     let (plant, waves, cfg) = (&prepared.plant, &prepared.waves, &prepared.sim);
-    let mut g = c.benchmark_group("setup_issue3");
+    let mut g = c.benchmark_group("setup_wpc_rcs");
     g.bench_function("simulation_new", |b| {
         b.iter(|| {
             black_box(Simulation::new(plant.clone(), waves, cfg.clone()).expect("sim"));

@@ -13,9 +13,10 @@
 //! thread only competes for the same cores), file 55.1 MB (28.8 MB logging every 2nd
 //! step, 61.9 MB with the plain number layout). See `src/log/mod.rs` ("Size and speed").
 //!
-//! Session 3, 2026-12-13 23:05 UTC, machine lightly loaded (load average 1–2): no log
+//! 2026-12-13 23:05 UTC, machine lightly loaded (load average 1–2): no log
 //! 86 ms; default (writer thread) 0.82 s; no writer thread 1.17 s; `lazy2` match finder
-//! 3.42 s, file 46.7 MB (default 55.1 MB, byte-identical to the previous code).
+//! 3.42 s, file 46.7 MB (default 55.1 MB; the default layout's files are byte-identical to those of
+//! the writer before the match-finder option).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ridecontrol::log::{synthetic, LogOptions, McapLogger};

@@ -1,8 +1,8 @@
-//! Criterion benchmarks of the per-step observer path (samples and metrics) on the issue-3
-//! run: `scenarios/wpc_sea_state5_rcs.json` with the fluid-memory plant, 1200 s at
+//! Criterion benchmarks of the per-step observer path (samples and metrics) on the main
+//! closed-loop run: `scenarios/wpc_sea_state5_rcs.json` with the fluid-memory plant, 1200 s at
 //! dt = 0.01 s (120,000 steps), 200 wave components, two T-foils, two trim tabs, the PID of
 //! the file. The `Simulation` and the hook are built outside the timed part (as
-//! `issue3_paper_irregular_1200s/FluidMemory/loop_only` in `benches/sim.rs`), so each figure
+//! `wpc_rcs_1200s/FluidMemory/loop_only` in `benches/sim.rs`), so each figure
 //! is the 120,000 steps alone. The variants split what the observer path costs:
 //!
 //! - `no_observer`: `record_every` 0 (no samples, no metrics: the simulation alone);

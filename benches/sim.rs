@@ -85,7 +85,7 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-/// The full closed loop (issue 3): the same plants and sea with two T-foils and two trim
+/// The full closed loop: the same plants and sea with two T-foils and two trim
 /// tabs (their linear terms in the plant), a PID at 50 Hz on pitch rate and heave velocity,
 /// servos with lag and limits; `null` = record_every 0 (no samples), `metrics` = every step
 /// into a `MetricsAccumulator` (logging off, as `ridecontrol run --no-log`). Tracked stepper
@@ -155,7 +155,7 @@ fn bench_closed_loop(c: &mut Criterion) {
     group.finish();
 }
 
-/// Exactly the issue-3 configuration, as `ridecontrol run --no-log` runs it: the paper's
+/// Exactly the main closed-loop run, as `ridecontrol run --no-log` runs it: the paper's
 /// irregular scenario (`scenarios/wpc_sea_state5_rcs.json`, the run sections of `paper_case_irregular.json`: model-scale WPC at 3.7 m/s, P-M
 /// sea state 5, 200 components, two T-foils and two trim tabs, the PID of the file, servo lag,
 /// rate and angle limits) for 1200 s at dt = 0.01 s (120,000 steps), the metrics accumulator
@@ -166,12 +166,12 @@ fn bench_closed_loop(c: &mut Criterion) {
 /// plant choices; `<plant>/loop_only` builds the `Simulation` outside the timed part (the
 /// 120,000 steps alone); `<plant>/no_observer` runs it with nothing observed (no samples,
 /// no metrics: the simulation alone).
-fn bench_issue3(c: &mut Criterion) {
+fn bench_main_run(c: &mut Criterion) {
     use ridecontrol::metrics::{MetricsAccumulator, MetricsConfig};
     use ridecontrol::scenario::run::{prepare_run, PlantChoice, RunSettings};
     let (file, scenario) = common::bundled_scenario("wpc_sea_state5_rcs.json", |_| {});
     let db = ridecontrol::hydro::database(&scenario).expect("database");
-    let mut group = c.benchmark_group("issue3_paper_irregular_1200s");
+    let mut group = c.benchmark_group("wpc_rcs_1200s");
     group.sample_size(10);
     group.throughput(Throughput::Elements(STEPS));
     for plant in [PlantChoice::FluidMemory, PlantChoice::ConstantCoefficient] {
@@ -181,8 +181,8 @@ fn bench_issue3(c: &mut Criterion) {
         let prepared = match prepare_run(&db, &run, None, false) {
             Ok(p) => p,
             Err(e) => {
-                // The WPC's fluid-memory fit is refused on main at the time of writing (the
-                // fit helper's work); the synthetic-hull group above times that plant.
+                // A plant that cannot be built (a refused fit) is skipped; the
+                // synthetic-hull group above times that plant.
                 eprintln!("{plant:?}: skipped, the plant cannot be built: {e}");
                 continue;
             }
@@ -259,5 +259,5 @@ fn bench_issue3(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench, bench_closed_loop, bench_issue3);
+criterion_group!(benches, bench, bench_closed_loop, bench_main_run);
 criterion_main!(benches);

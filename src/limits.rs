@@ -372,7 +372,9 @@ mod tests {
             "`length_m` = 3000000000: expected a number in [0.5, 300] m (waterline length: \
              0.5 m tank model to 300 m ship)"
         );
-        assert_eq!(HULL_LENGTH_M.check("length_m", 3.9).unwrap(), 3.9);
+        assert!(HULL_LENGTH_M
+            .check("length_m", 3.9)
+            .is_ok_and(|l| l.to_bits() == 3.9f64.to_bits()));
         assert!(HULL_LENGTH_M.check("length_m", f64::NAN).is_err());
         let e = BEAM_OVER_LENGTH
             .check_relative("beam_m", 2.0, 3.0, "L")

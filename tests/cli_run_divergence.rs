@@ -1,4 +1,4 @@
-//! `ridecontrol run` on a run that diverges (issue 3, "Bad input"): exit code 1, the time and
+//! `ridecontrol run` on a run that diverges: exit code 1, the time and
 //! state of the divergence on stderr, and the MCAP log closed cleanly with the failure
 //! recorded (readable by the `mcap` crate with chunk CRCs checked, `/log` holds the error
 //! line, the `summary` metadata says `failed`).

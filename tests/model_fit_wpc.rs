@@ -1,6 +1,6 @@
 //! The fluid-memory plant on the real WPC database (scenarios/hulls/wpc_model.json): fit
 //! quality (timedomain.md §7.3), stability of the assembled plant at the paper's speeds, and
-//! the regular-wave steady state of issue 3 acceptance item 4 (timedomain.md §7.5) against the
+//! the regular-wave steady state (timedomain.md §7.5) against the
 //! plant's own frequency response and against the strip-theory RAOs it came from.
 //!
 //! Two section models (the scenario's `hydro.interaction`): the coupled 2-D twin sections
@@ -357,7 +357,7 @@ fn wpc_sea_state5_speed_head_seas_fluid_memory_on_demihull_sections_is_stable_an
 /// The coupled twin sections at 3.7 m/s (the irregular scenarios with `"interaction":
 /// true`): the scenario plant is refused with its unstable eigenvalues and causes, the
 /// near-trapped-wave radiation mode near 12.6 rad/s (Re λ ≈ +0.096 1/s) and the static pitch
-/// divergence (real λ ≈ +0.030 1/s), as the previous session measured.
+/// divergence (real λ ≈ +0.030 1/s).
 #[test]
 fn wpc_coupled_sections_at_speed_give_an_unstable_plant_that_is_refused_with_its_causes() {
     let sc = wpc_scenario(

@@ -133,7 +133,7 @@ fn mann_whitney_p_less(ours: &[f64], theirs: &[f64]) -> f64 {
 }
 
 #[test]
-fn mann_whitney_helper_known_cases() {
+fn mann_whitney_known_cases() {
     // identical samples: p ≈ 0.5; clearly smaller: p tiny; clearly larger: p ≈ 1
     let a: Vec<f64> = (0..21).map(|i| i as f64).collect();
     let p = mann_whitney_p_less(&a, &a);
@@ -368,15 +368,18 @@ fn paper_variant_hvs(name: &str) -> Vec<f64> {
 }
 
 /// nsga.md §6.3 paper-replication mode: no external anchor exists, so the 21-seed figures
-/// were recorded once (2026-12-13, this implementation) as golden regression values. A change
-/// here means the variant's behaviour changed: investigate, then re-record deliberately.
+/// are recorded as golden regression values. A change here means the variant's behaviour
+/// changed: investigate, then re-record deliberately. Recorded 2026-12-13; re-recorded
+/// 2026-12-24 when the tournament permutations moved to `rand`'s shuffle (a new realisation of
+/// every run: medians +1.4e-4 on BNH and +4.4e-5 on ZDT1, extremes within 1.4e-3, inside the
+/// seed-to-seed spread; the anchored problems stay non-inferior to pymoo).
 #[test]
 #[ignore = "heavy: 42 runs of 25,000 evaluations"]
 fn regress_paper_variant_bnh_zdt1_golden() {
     // (problem, median, min, max) recorded with this test's --nocapture output
     let golden = [
-        ("bnh", 1.012762065867, 1.011068483735, 1.013846360539),
-        ("zdt1", 0.863329438562, 0.861051620926, 0.864193565708),
+        ("bnh", 1.012899384446, 1.009663203052, 1.014537086111),
+        ("zdt1", 0.863373285339, 0.862115737128, 0.865066955708),
     ];
     let got: Vec<(f64, f64, f64)> = golden
         .iter()

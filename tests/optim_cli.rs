@@ -1,7 +1,6 @@
 //! `ridecontrol nsga2` end to end: output file, exit codes for bad input, checkpoint/resume.
 //!
-//! The binary is shared by the worktrees of several helpers; rerun if a test fails because
-//! another build replaced it mid-run.
+//! The tests run the binary Cargo built for this test run.
 
 use std::path::Path;
 use std::process::Command;

@@ -340,7 +340,7 @@ fn linear_pid_matches_the_frequency_domain_closed_loop_rms() {
     approx::assert_relative_eq!(m.pitch_rms_deg, fd_pitch, max_relative = 0.02);
 }
 
-/// With saturation active, halving dt changes every metric by ≤ 0.5 % (issue 3 item 7).
+/// With saturation active, halving dt changes every metric by ≤ 0.5 % (timedomain.md §7).
 ///
 /// The T-foils rate-limit about 10 % of the time (pitch-rate gain 1 s, 3.3 × the shipped one,
 /// in a sea three times higher than sea state 5). Measured, dt 0.01 → 0.005: heave 0.04 %,

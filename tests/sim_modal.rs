@@ -370,7 +370,7 @@ fn modal_form_matches_the_dense_form_over_a_1200_s_run() {
     }
 }
 
-/// The same on the issue-3 plant (WPC fluid memory with the surfaces' terms, 30 states) and
+/// The same on the main run's plant (WPC fluid memory with the surfaces' terms, 30 states) and
 /// its 200-component sea, 1200 s (`--ignored`: builds the strip-theory database).
 #[test]
 #[ignore]

@@ -1,4 +1,4 @@
-//! File IO helpers shared by the commands: JSON input with errors that name the file, and
+//! File IO shared by the commands: JSON input with errors that name the file, and
 //! atomic output (write to a temporary name, rename when complete) so that a failed command
 //! never leaves a half-written file.
 
@@ -11,9 +11,30 @@ use std::path::{Path, PathBuf};
 /// Read and parse a JSON file into `T`; errors name the file, and serde's message names the
 /// field (unknown fields, wrong types) with its line and column.
 pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    let text = read_text(path)?;
     parse_json(&text, path)
+}
+
+/// Largest input file read [bytes]: scenario, hull and database files are far smaller.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Read a text input file: a regular file (not a device, pipe or folder, which could be
+/// endless, such as `/dev/zero`) of at most [`MAX_INPUT_BYTES`]; errors name the file.
+pub fn read_text(path: &Path) -> Result<String> {
+    let meta =
+        std::fs::metadata(path).with_context(|| format!("cannot read `{}`", path.display()))?;
+    if !meta.is_file() {
+        bail!("cannot read `{}`: not a regular file", path.display());
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        bail!(
+            "cannot read `{}`: {} bytes, more than the {} MiB an input file may have",
+            path.display(),
+            meta.len(),
+            MAX_INPUT_BYTES >> 20
+        );
+    }
+    std::fs::read_to_string(path).with_context(|| format!("cannot read `{}`", path.display()))
 }
 
 /// Parse JSON text that came from `path` (used in error messages).

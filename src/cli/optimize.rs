@@ -69,8 +69,7 @@ pub(super) fn load(path: &Path) -> anyhow::Result<Setup> {
 pub(super) fn load_scenario_and_database(
     path: &Path,
 ) -> anyhow::Result<(serde_json::Value, ScenarioFile, HydroDatabase)> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    let text = super::io::read_text(path)?;
     let value: serde_json::Value = serde_json::from_str(&text)
         .with_context(|| format!("`{}` is not valid JSON", path.display()))?;
     if !value.is_object() {

@@ -9,7 +9,7 @@
 use super::hydro::{compute, load_scenario};
 use super::io::read_json;
 use super::{CmdResult, Failure};
-use anyhow::{anyhow, Context};
+use anyhow::anyhow;
 use ridecontrol::hull::Hull;
 use ridecontrol::log::{
     default_log_path, DemihullSections, LogOptions, McapLogger, RunInfo, SceneGeometry, Station,
@@ -61,8 +61,7 @@ pub fn load_run(
     seed: Option<u64>,
     log_every: Option<u64>,
 ) -> anyhow::Result<(String, ScenarioFile, Scenario, RunSettings)> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    let text = super::io::read_text(path)?;
     let file: ScenarioFile = read_json(path)?;
     let scenario = load_scenario(path)?;
     let mut run = RunSettings::new(&file, &scenario)

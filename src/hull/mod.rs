@@ -220,7 +220,7 @@ impl Hull {
         };
         HULL_LENGTH_M.check(length_field, l)?;
         let b = self.max_waterline_beam_m();
-        if !(b > 0.0) {
+        if b.is_nan() || b <= 0.0 {
             return Err(InvalidInput::new(
                 beam_field,
                 "no immersed section",

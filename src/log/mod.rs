@@ -106,14 +106,13 @@
 //!   serde_json values: 1.55 → 1.2 s of CPU. `/viz/wave` at the unit resolution: −0.5 MB.
 //! - **Fewer digits**: little. With the unit resolution most fields are already at their
 //!   resolution: 5, 4 and 3 significant digits gave 61.0, 57.2 and 50.8 MB (old layout).
-//!   The brief's premise of 17-digit numbers was out of date (6 digits since the last
-//!   session).
+//!   The numbers were already written with 6 significant digits, not 17.
 //! - **zstd level**: 1 stays (level 2: 56.9 MB, 3: 62.4 MB, 5: 59.8 MB, 7: 58.2 MB at 1.2,
 //!   1.4, 3.2, 4.2 s of CPU; level 9 and above are 4–40× slower). lz4 was not tried again: it
 //!   compresses these logs worse than zstd (72 vs 45 MB in mcap.md §5).
 //! - **Chunk size**: 0.5–8 MiB chunks change the file by < 0.1 % (zstd's window at level 1
 //!   is 512 KiB); 1 MiB stays, as in every MCAP library.
-//! - **Per-channel chunks** (session 3; tried and dropped): one open chunk per channel, each
+//! - **Per-channel chunks** (tried and dropped): one open chunk per channel, each
 //!   chunk holding one topic only, sealed past 1 MiB. The file grew to 63.6 MB (chunks 41.2
 //!   → 49.7 MB; levels 2–5: 64.2, 66.4, 66.4, 64.7 MB against 56.9, 62.4, 62.5, 59.8 MB
 //!   interleaved). Interleaving is what helps: the topics of one step share the time digits
@@ -122,7 +121,7 @@
 //!   matches are only a few hundred bytes away in an interleaved chunk. The premise that
 //!   zstd must reach back a whole step to match a topic's previous message does not hurt
 //!   at level 1: the window (512 KiB) holds about 130 steps.
-//! - **Match finder** (session 3; `LogOptions::lazy_match_finder`, off by default): level 1's
+//! - **Match finder** (`LogOptions::lazy_match_finder`, off by default): level 1's
 //!   `fast` finder loses many of the repeat-offset matches of the aligned layout (a hash hit
 //!   at another distance replaces the repeat offset). On 30 sample chunks of 1 MiB (zstd
 //!   1.5.4 CLI, `-1 --zstd=...`): `fast` 2.73 MB; shorter minimum match 5 / 4: 2.83 / 3.13 MB;
@@ -145,15 +144,15 @@
 //!   `@mcap/core` reads every message of the new files.
 //!
 //! **Targets.** The ≤ 1 s extra is met on a machine with two free cores by the estimate
-//! above (to be confirmed idle). The ≤ 40 MB is *not* met (session 3 tried per-channel
-//! chunks and other zstd match finders, above: the best within the time budget is still
+//! above (to be confirmed idle). The ≤ 40 MB is *not* met (per-channel chunks and
+//! other zstd match finders were tried, above: the best within the time budget is still
 //! level 1 `fast`; `lazy2` gives 46.7 MB at about 2 s more CPU): 55.1 MB = 13.8 MB of message
 //! indexes (fixed by the message count) + 41.2 MB of chunks, about 343 B per step for about
 //! 80 changing numbers (3–5 B each after compression: the digits that change every step do
 //! not compress, whatever the layout). 40 MB would leave 218 B per step. What would reach
 //! it: `log_every` = 2 (28.8 MB), fewer per-step topics (each costs 1.9 MB of message index
 //! plus its payload), fewer fields, or a binary encoding (protobuf, 2–3× smaller payloads).
-//! Each of those changes what the issue fixes, so none is done here.
+//! Each of those changes what a log holds, so none is done here.
 //!
 //! References: the MCAP specification (foxglove/mcap `website/docs/spec`), the Foxglove
 //! well-known schemas (`@foxglove/schemas`), and the viewer rules of Lichtblick's

@@ -373,7 +373,7 @@ mod tests {
 
     #[test]
     fn duration_is_bounded_in_time_and_in_steps() {
-        assert_eq!(check_duration("d", 600.0, 0.01).unwrap(), 600.0);
+        assert!(check_duration("d", 600.0, 0.01).is_ok_and(|d| d.to_bits() == 600f64.to_bits()));
         let e = check_duration("simulation.duration_s", 1e7, 0.01).unwrap_err();
         assert!(e.to_string().contains("[0.01, 86400] s"), "{e}");
         // one day at the smallest step is 8.64e8 steps: beyond the cap

@@ -30,7 +30,7 @@
 //! the step's accumulator, from the two anchors r_0, r_1 (dot products with the block's
 //! first two phasors). Against the rotation and complex dot product of every step it
 //! replaced (two fused multiply-adds per channel and four operations of rotation per
-//! component and step, issue-3 run: 40 % of the closed loop), that is about half the
+//! component and step, the main `wpc_sea_state5_rcs` run: 40 % of the closed loop), that is about half the
 //! arithmetic, and the adds go to the adder pipes, which the old kernel left idle. The
 //! anchors are rotated by e^{i16θ} once per block, so the recurrence's rounding never runs
 //! longer than 15 steps (bound in [`recur_block`]).

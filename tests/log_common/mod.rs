@@ -1,4 +1,4 @@
-//! Helpers shared by the MCAP log tests: write a synthetic run, read a file back.
+//! Functions shared by the MCAP log tests: write a synthetic run, read a file back.
 
 #![allow(dead_code)]
 

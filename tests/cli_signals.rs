@@ -138,7 +138,7 @@ fn run_interrupted_by_sigint_and_sigterm_keeps_a_finished_log() {
             "run",
             "scenarios/wpc_sea_state5_rcs.json",
             "--duration-s",
-            "100000",
+            "80000",
             "--out",
         ])
         .arg(&out);
@@ -160,12 +160,31 @@ fn run_interrupted_by_sigint_and_sigterm_keeps_a_finished_log() {
 #[test]
 fn run_without_log_stops_on_sigint_and_a_killed_runs_part_file_is_removed() {
     let d = tempfile::tempdir().unwrap();
+    // The main scenario at a tenth of its step, so that the run (8·10⁷ steps, tens of
+    // seconds) is still under way when the signal comes.
+    let mut v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wpc_sea_state5_rcs.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    v["simulation"]["dt_s"] = 0.001.into();
+    let hull = v["vessel"]["hull_file"].as_str().unwrap().to_string();
+    v["vessel"]["hull_file"] = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(hull)
+        .to_string_lossy()
+        .into_owned()
+        .into();
+    let s = d.path().join("fine_step.json");
+    std::fs::write(&s, v.to_string()).unwrap();
     let mut c = bin();
     c.args([
         "run",
-        "scenarios/wpc_sea_state5_rcs.json",
+        s.to_str().unwrap(),
         "--duration-s",
-        "100000",
+        "80000",
         "--no-log",
     ]);
     let p = spawn(c);
@@ -290,7 +309,7 @@ fn tune_interrupted_during_its_logged_run_keeps_that_log() {
         .unwrap(),
     )
     .unwrap();
-    v["simulation"]["duration_s"] = 100000.0.into();
+    v["simulation"]["duration_s"] = 80000.0.into();
     let hull = v["vessel"]["hull_file"].as_str().unwrap().to_string();
     v["vessel"]["hull_file"] = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")

@@ -70,7 +70,7 @@ fn prismatic(xi: f64) -> ((f64, f64), (f64, f64)) {
             points_m: semicircle_points(r, 16, 0.01),
         },
     ];
-    let hull = Hull::new(
+    let hull = Hull::with_any_proportions(
         "prism",
         DemihullForm::Offsets(Offsets {
             draught_m: r,
@@ -298,7 +298,7 @@ fn force_assembly_with_frank_strip_potentials_equals_the_stf_table() {
 #[test]
 fn far_apart_demihulls_give_twice_one_demihull() {
     let mono = Hull::new("w", wigley3().demihull, 0.0).unwrap();
-    let twin = Hull::new("w", wigley3().demihull, 40.0).unwrap();
+    let twin = Hull::with_any_proportions("w", wigley3().demihull, 40.0).unwrap();
     let u = 0.45 * (G * 3.0).sqrt();
     let wp = [4.0, 6.0, 8.0];
     let we: Vec<f64> = wp.iter().map(|w| w * (G / 3.0_f64).sqrt()).collect();

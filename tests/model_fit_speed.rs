@@ -149,6 +149,7 @@ fn bare_database(radiation: Vec<SpeedRadiation>) -> HydroDatabase {
         a_infinite_at_speed: None,
         b_infinite_at_speed: None,
         warnings: vec![],
+        warning_summary: vec![],
     }
 }
 

@@ -1,4 +1,4 @@
-//! File IO helpers shared by the commands: JSON input with errors that name the file, and
+//! File IO shared by the commands: JSON input with errors that name the file, and
 //! atomic output (write to a temporary name, rename when complete) so that a failed command
 //! never leaves a half-written file.
 
@@ -11,9 +11,14 @@ use std::path::{Path, PathBuf};
 /// Read and parse a JSON file into `T`; errors name the file, and serde's message names the
 /// field (unknown fields, wrong types) with its line and column.
 pub fn read_json<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read `{}`", path.display()))?;
+    let text = read_text(path)?;
     parse_json(&text, path)
+}
+
+/// Read a text input file: a regular file of at most
+/// [`ridecontrol::scenario::load::MAX_INPUT_BYTES`]; errors name the file.
+pub fn read_text(path: &Path) -> Result<String> {
+    ridecontrol::scenario::load::read_text(path).map_err(anyhow::Error::new)
 }
 
 /// Parse JSON text that came from `path` (used in error messages).

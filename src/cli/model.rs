@@ -6,7 +6,7 @@
 use super::hydro::load;
 use super::io::{check_overwrite, write_json};
 use super::{CmdResult, Failure};
-use ridecontrol::scenario::session::{model_export, SessionError};
+use ridecontrol::scenario::session::{model_export_with, SessionError};
 use std::path::PathBuf;
 
 /// Arguments of `model`.
@@ -27,7 +27,15 @@ pub fn run(args: ModelArgs) -> CmdResult {
     let loaded = load(&args.scenario)?;
     loaded.run_settings(&Default::default())?;
     check_overwrite(&args.export, args.force)?;
-    let out = model_export(&loaded).map_err(|e: SessionError| {
+    let db = loaded.build_database().map_err(|e| {
+        if e.is_input() {
+            Failure::Input(e.into())
+        } else {
+            Failure::Runtime(e.into())
+        }
+    })?;
+    super::print_database_warnings(&db);
+    let out = model_export_with(&loaded, &db).map_err(|e: SessionError| {
         if e.is_input() {
             Failure::Input(e.into())
         } else {

@@ -57,6 +57,7 @@ pub(super) fn load_scenario_and_database(
     let loaded = super::hydro::load(path)?;
     loaded.validate_sections()?;
     let db = loaded.database()?;
+    super::print_database_warnings(&db);
     Ok((loaded.value, loaded.file, db))
 }
 

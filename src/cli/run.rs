@@ -149,6 +149,11 @@ pub fn run(args: RunArgs) -> CmdResult {
     let live_on = args.live.live;
     let prepared =
         ScenarioRun::new(loaded, &overrides, log_on || live_on).map_err(session_failure)?;
+    let sea = prepared
+        .settings
+        .sea
+        .realise(prepared.settings.seed, prepared.db.speed_mps);
+    super::print_database_warnings_in_sea(&prepared.db, Some(&sea));
     if let Some(w) = prepared.coverage_warning() {
         eprintln!("warning: {w}");
     }

@@ -162,8 +162,34 @@ impl Station {
 }
 
 impl Hull {
-    /// A hull from a validated demihull form and a centre spacing (0 = monohull).
+    /// A hull from a validated demihull form and a centre spacing (0 = monohull), within the
+    /// plausible proportions of [`crate::limits`] (every hull a user gives goes through here).
     pub fn new(
+        name: impl Into<String>,
+        demihull: DemihullForm,
+        spacing_m: f64,
+    ) -> Result<Self, InvalidInput> {
+        let hull = Self::with_any_proportions(name, demihull, spacing_m)?;
+        hull.check_proportions().map_err(|e| e.within("demihull"))?;
+        let max_spacing = crate::limits::MAX_SPACING_OVER_LENGTH * hull.length_m();
+        if spacing_m > max_spacing {
+            return Err(InvalidInput::new(
+                "spacing_m",
+                spacing_m,
+                format!(
+                    "at most {} L = {max_spacing:.4} m (catamaran demihull spacing; 0 = monohull)",
+                    crate::limits::MAX_SPACING_OVER_LENGTH
+                ),
+            ));
+        }
+        Ok(hull)
+    }
+
+    /// As [`Self::new`] without the plausibility ranges (length, beam and draught over
+    /// length, spacing over length): for verification on limit geometries that no vessel has
+    /// (a long prismatic body, demihulls tens of lengths apart). The form must still be valid
+    /// and the demihulls must not overlap.
+    pub fn with_any_proportions(
         name: impl Into<String>,
         demihull: DemihullForm,
         spacing_m: f64,
@@ -195,6 +221,36 @@ impl Hull {
             }
         }
         Ok(hull)
+    }
+
+    /// The slender-hull proportions of [`crate::limits`]: waterline length, beam over length,
+    /// draught over length (field paths relative to the demihull form).
+    fn check_proportions(&self) -> Result<(), InvalidInput> {
+        use crate::limits::{BEAM_OVER_LENGTH, DRAUGHT_OVER_LENGTH, HULL_LENGTH_M};
+        let l = self.length_m();
+        let (length_field, beam_field, draught_field) = match &self.demihull {
+            DemihullForm::Offsets(_) => ("stations", "stations", "draught_m"),
+            _ => ("length_m", "beam_m", "draught_m"),
+        };
+        HULL_LENGTH_M.check(length_field, l)?;
+        let b = self.max_waterline_beam_m();
+        if b.is_nan() || b <= 0.0 {
+            return Err(InvalidInput::new(
+                beam_field,
+                "no immersed section",
+                "a hull with a waterline beam > 0 (check the offsets against draught_m)",
+            ));
+        }
+        BEAM_OVER_LENGTH
+            .check_relative(beam_field, b, l, "L")
+            .map_err(|mut e| {
+                if beam_field == "stations" {
+                    e.value = format!("waterline beam {b:.4} m");
+                }
+                e
+            })?;
+        DRAUGHT_OVER_LENGTH.check_relative(draught_field, self.draught_m(), l, "L")?;
+        Ok(())
     }
 
     /// Number of demihulls: 2 for a catamaran, 1 for a monohull.

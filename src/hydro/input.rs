@@ -15,7 +15,8 @@ pub struct HydroSettings {
     pub panels_per_side: usize,
     /// Wave frequencies ω [rad/s], increasing.
     pub omegas_rad_s: Vec<f64>,
-    /// Number of extra zero-speed radiation frequencies (tails of the grid).
+    /// Number of extra zero-speed radiation frequencies (tails of the grid); 0: no zero-speed
+    /// grid at all (a database for the frequency domain only).
     pub radiation_frequencies: usize,
     /// Hull interaction in the twin sections (resolved: `"auto"` already decided).
     pub interaction: bool,

@@ -40,7 +40,8 @@ pub mod stf;
 
 pub use build::{build_database, build_database_at, radiation_grid, HydroError, TAIL_DECAY};
 pub use database::{
-    HydroDatabase, SpeedRadiation, StripIntegrals, CONVENTIONS, DATABASE_FORMAT_VERSION,
+    HydroDatabase, SpeedRadiation, StripIntegrals, WarningKind, WarningSummary, CONVENTIONS,
+    DATABASE_FORMAT_VERSION,
 };
 pub use frank::FrankSections;
 pub use input::{HydroInput, HydroSettings};

@@ -375,30 +375,6 @@ fn poly_from_roots(roots: &[Complex64]) -> Vec<f64> {
     c.iter().map(|z| z.re).collect()
 }
 
-/// Iteration cap of the Schur (shifted QR) iteration for an n × n matrix: 30 · max(10, n)
-/// sweeps, the rule of LAPACK's `dhseqr`. nalgebra's `complex_eigenvalues()` has no cap and
-/// never returns on some matrices (a vector fit of the strip data of a 3e9 m hull ran for more
-/// than 5 minutes in it).
-pub(crate) fn schur_max_iterations(n: usize) -> usize {
-    30 * n.max(10)
-}
-
-/// Eigenvalues of a real square matrix by the Schur decomposition with the iteration cap
-/// [`schur_max_iterations`]; `None` when the matrix holds a non-finite number or the iteration
-/// does not converge within the cap. Same tolerance (machine epsilon) and same arithmetic as
-/// nalgebra's `complex_eigenvalues()`, so a converging case gives the same bits.
-pub(crate) fn eigenvalues_bounded(m: DMatrix<f64>) -> Option<Vec<Complex64>> {
-    if m.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let n = m.nrows();
-    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, schur_max_iterations(n))?;
-    let e: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
-    e.iter()
-        .all(|z| z.re.is_finite() && z.im.is_finite())
-        .then_some(e)
-}
-
 /// Roots of the monic polynomial s^n + Σ q_k s^k (companion eigenvalues); `None` when the
 /// bounded eigenvalue iteration fails.
 fn roots(q: &[f64]) -> Option<Vec<Complex64>> {
@@ -413,7 +389,7 @@ fn roots(q: &[f64]) -> Option<Vec<Complex64>> {
     for i in 0..n {
         comp[(i, n - 1)] = -q[i];
     }
-    eigenvalues_bounded(comp)
+    super::expm::eigenvalues(&comp)
 }
 
 struct Data<'a> {
@@ -781,7 +757,7 @@ pub(super) fn vf_start_poles(lo: f64, hi: f64, n: usize) -> Vec<Complex64> {
 
 /// Zeros of the vector-fitting weight σ(s) = 1 + Σ c̃_k φ_k(s) in the real basis of
 /// [`pf_basis`] on the canonical `poles`: the eigenvalues of A − b c̃ᵀ in the real block form
-/// (bounded iteration, [`eigenvalues_bounded`]); `None` when that fails.
+/// (bounded iteration, [`super::expm::eigenvalues`]); `None` when that fails.
 pub(super) fn sigma_zeros(poles: &[Complex64], ct: &[f64]) -> Option<Vec<Complex64>> {
     let n = poles.len();
     let mut a = DMatrix::<f64>::zeros(n, n);
@@ -807,7 +783,7 @@ pub(super) fn sigma_zeros(poles: &[Complex64], ct: &[f64]) -> Option<Vec<Complex
     if h.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    eigenvalues_bounded(h)
+    super::expm::eigenvalues(&h)
 }
 
 /// With the canonical scaled poles fixed, the LS (optionally bounded on Re K̂) for a_∞ and

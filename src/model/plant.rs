@@ -257,7 +257,7 @@ impl Plant {
     /// Eigenvalues of A \[rad/s\] by the bounded Schur iteration; `None` when it does not
     /// converge within its cap (or A is not finite).
     pub fn try_poles(&self) -> Option<Vec<Complex64>> {
-        super::fit::eigenvalues_bounded(self.a.clone())
+        super::expm::eigenvalues(&self.a)
     }
 
     /// Eigenvalues of A \[rad/s\] ([`try_poles`](Self::try_poles); empty when the eigenvalue

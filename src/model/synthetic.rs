@@ -349,6 +349,7 @@ impl SyntheticHull {
             a_infinite_at_speed: None,
             b_infinite_at_speed: None,
             warnings: vec![],
+            warning_summary: vec![],
         };
         for &w in omega_rad_s {
             let k = w * w / self.g_m_s2;

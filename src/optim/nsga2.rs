@@ -568,6 +568,16 @@ impl<'p, P: Problem> Nsga2<'p, P> {
                 ),
             ));
         }
+        if cp.state.population.len() != run.config.pop_size {
+            return Err(checkpoint_error(
+                &path,
+                format!(
+                    "holds a population of {} members, the run's size is {}",
+                    cp.state.population.len(),
+                    run.config.pop_size
+                ),
+            ));
+        }
         let apath = archive_path(&path);
         let atext = std::fs::read_to_string(&apath).map_err(|e| checkpoint_error(&apath, e))?;
         let mut archive = Vec::with_capacity(cp.archive_len);
@@ -1202,8 +1212,7 @@ struct KeyHasher(u64);
 
 impl std::hash::Hasher for KeyHasher {
     fn finish(&self) -> u64 {
-        let mut s = self.0;
-        crate::rng::splitmix64(&mut s)
+        crate::rng::splitmix64_of(self.0)
     }
     fn write(&mut self, bytes: &[u8]) {
         let mut chunks = bytes.chunks_exact(8);

@@ -154,11 +154,28 @@ pub struct LoadedScenario {
     pub scenario: Scenario,
 }
 
-fn read_text(path: &Path) -> Result<String, LoadError> {
-    std::fs::read_to_string(path).map_err(|e| LoadError::Read {
+/// Largest input file read \[bytes\]: scenario, hull and database files are far smaller.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Read a text input file: a regular file (not a device, pipe or folder, which could be
+/// endless, such as `/dev/zero`) of at most [`MAX_INPUT_BYTES`]; errors name the file.
+pub fn read_text(path: &Path) -> Result<String, LoadError> {
+    let err = |message: String| LoadError::Read {
         path: path.display().to_string(),
-        message: e.to_string(),
-    })
+        message,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| err(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(err("not a regular file".into()));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(err(format!(
+            "{} bytes, more than the {} MiB an input file may have",
+            meta.len(),
+            MAX_INPUT_BYTES >> 20
+        )));
+    }
+    std::fs::read_to_string(path).map_err(|e| err(e.to_string()))
 }
 
 impl LoadedScenario {
@@ -240,14 +257,8 @@ impl LoadedScenario {
     pub fn run_settings(&self, overrides: &RunOverrides) -> Result<RunSettings, LoadError> {
         let mut run = RunSettings::new(&self.file, &self.scenario).map_err(|e| self.invalid(e))?;
         if let Some(d) = overrides.duration_s {
-            if !(d.is_finite() && d > 0.0 && d >= run.dt_s) {
-                return Err(self.invalid(InvalidInput::new(
-                    "--duration-s",
-                    d,
-                    format!("a finite number >= dt_s ({})", run.dt_s),
-                )));
-            }
-            run.duration_s = d;
+            run.duration_s = crate::scenario::run::check_duration("--duration-s", d, run.dt_s)
+                .map_err(|e| self.invalid(e))?;
             run.ramp_s = run.ramp_s.min(d);
         }
         if let Some(s) = overrides.seed {

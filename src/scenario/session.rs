@@ -438,12 +438,21 @@ pub struct ModelExport {
 /// The linear plant of `loaded` (hull plus the fixed surfaces' linear terms), continuous and
 /// ZOH-discrete at `simulation.dt_s`, with the control derivatives of every actuator.
 pub fn model_export(loaded: &LoadedScenario) -> Result<ModelExport, SessionError> {
-    let run = loaded.run_settings(&RunOverrides::default())?;
     let db = loaded.build_database()?;
+    model_export_with(loaded, &db)
+}
+
+/// [`model_export`] with the scenario's database given (built once by a caller that also
+/// reports its warnings).
+pub fn model_export_with(
+    loaded: &LoadedScenario,
+    db: &HydroDatabase,
+) -> Result<ModelExport, SessionError> {
+    let run = loaded.run_settings(&RunOverrides::default())?;
     let origin = loaded.origin.as_str();
     let field = run.sea.realise(run.seed, db.speed_mps);
     let (plant, _hull, report) =
-        build_plants(&db, &run, &field).map_err(|e| SessionError::prepare(origin, e))?;
+        build_plants(db, &run, &field).map_err(|e| SessionError::prepare(origin, e))?;
     let export = plant
         .export(run.dt_s)
         .map_err(|error| SessionError::Model {

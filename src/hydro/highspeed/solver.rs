@@ -777,6 +777,7 @@ impl HighSpeedSolver {
             a_infinite_at_speed: None,
             b_infinite_at_speed: None,
             warnings,
+            warning_summary: vec![],
         };
         for j in 0..n {
             let c =

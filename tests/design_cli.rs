@@ -126,6 +126,7 @@ fn optimize_writes_outputs_reproducible_and_thread_independent() {
         .find(|r| r["case"] == "selected design")
         .unwrap();
     assert_eq!(&row["objectives"], f);
+    assert_eq!(t["evaluator"], pa["evaluator"]);
     // A resume directory from another scenario: exit 2, results untouched.
     let before = std::fs::read(a.join("pareto.json")).unwrap();
     let ck_before = std::fs::read(a.join("checkpoint.json")).unwrap();
@@ -212,4 +213,41 @@ fn bad_input_exits_2_and_writes_nothing() {
     let o = optimize(&s, &out, &["--lt-m", "-1,1.0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(!out.exists());
+}
+
+/// `compare` judges the rows by the evaluator `optimize` uses on the scenario (time-domain
+/// for the paper's irregular case), so a design is feasible in both or in neither;
+/// `--evaluator` overrides it.
+#[test]
+fn compare_uses_the_evaluator_of_optimize() {
+    let s = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_case_irregular.json");
+    for (flag, expect) in [
+        (None, "time-domain"),
+        (Some("frequency-domain"), "frequency-domain"),
+    ] {
+        let mut c = bin();
+        c.args([
+            "compare",
+            "--json",
+            "--no-tune",
+            "--design",
+            "1.973,0.0414,0.0277",
+        ])
+        .arg(&s);
+        if let Some(f) = flag {
+            c.args(["--evaluator", f]);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let t: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(t["evaluator"], expect);
+        assert_eq!(t["rows"].as_array().unwrap().len(), 3);
+    }
+    let o = bin()
+        .args(["compare", "--evaluator", "exact"])
+        .arg(&s)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--evaluator"));
 }

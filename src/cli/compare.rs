@@ -3,12 +3,17 @@
 //! A_T = A_F = 0.02 m² with its gains tuned), and each given design (gains tuned too unless
 //! `--no-tune`; without `--design`, the scenario's `design.selected` as it is) — with each
 //! objective and its reduction relative to the naked hull in percent, and the appendage drag
-//! of each design ([`ridecontrol::design::drag`]).
+//! of each design ([`ridecontrol::design::drag`]). The rows are evaluated by the evaluator
+//! `optimize` uses on the scenario (time-domain for an irregular design sea when the scenario
+//! has its run sections; `--evaluator` overrides), so that a design `optimize` recommends is
+//! judged here as it was judged in the search; the gains are tuned on the frequency-domain
+//! objective (the exact linear steady state), as `ridecontrol tune` tunes them.
 
-use super::optimize::{load, problem};
+use super::optimize::{load, problem, problem_for};
 use super::tune::reference_design;
 use super::{CmdResult, Failure};
 use anyhow::anyhow;
+use ridecontrol::design::setup::DesignOptions;
 use ridecontrol::design::{tune, Design};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -33,6 +38,11 @@ pub struct CompareArgs {
     /// Report the full-size vessel's values (Froude scaling by the hull's `froude_scale`).
     #[arg(long)]
     pub full_scale: bool,
+    /// Evaluator of the rows [default: the one `optimize` uses on this scenario:
+    /// time-domain for an irregular design sea when the scenario has its run sections, else
+    /// frequency-domain].
+    #[arg(long, value_name = "time-domain|frequency-domain")]
+    pub evaluator: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -54,6 +64,7 @@ struct Row {
 struct Table {
     scenario: String,
     scale: &'static str,
+    evaluator: &'static str,
     objectives: Vec<String>,
     rows: Vec<Row>,
 }
@@ -86,6 +97,16 @@ pub fn run(args: CompareArgs) -> CmdResult {
     }
     let bounds = setup.bounds().map_err(super::optimize::setup_failure)?;
     let p = problem(&setup, bounds, false)?;
+    let judge = problem_for(
+        &setup,
+        &DesignOptions {
+            bounds: Some(bounds),
+            co_design: Some(false),
+            evaluator: None,
+            objectives: None,
+        },
+        args.evaluator.as_deref(),
+    )?;
     let bow = setup.db.x_transom_m + setup.db.length_m;
     for (l, _, _) in &designs {
         if *l > bow {
@@ -124,7 +145,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
     let mut rows = Vec::new();
     let mut naked_f: Vec<f64> = Vec::new();
     for (name, d) in cases {
-        let (resp, e) = p.evaluate_design(&d).map_err(Failure::runtime)?;
+        let (resp, e) = judge.evaluate_design(&d).map_err(Failure::runtime)?;
         if naked_f.is_empty() {
             naked_f = e.objectives.clone();
         }
@@ -156,7 +177,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
             feasible: g <= 0.0,
         });
     }
-    let objs: Vec<String> = p
+    let objs: Vec<String> = judge
         .objectives()
         .iter()
         .map(|o| o.name().to_string())
@@ -164,6 +185,7 @@ pub fn run(args: CompareArgs) -> CmdResult {
     let t = Table {
         scenario: setup.name().to_string(),
         scale: setup.scale_name(),
+        evaluator: judge.evaluator().choice().name(),
         objectives: objs.clone(),
         rows,
     };
@@ -175,14 +197,15 @@ pub fn run(args: CompareArgs) -> CmdResult {
         return Ok(());
     }
     println!(
-        "{} ({}; {})",
+        "{} ({}; {}; {} evaluator, gains tuned in the frequency domain)",
         t.scenario,
-        if p.evaluator().is_irregular() {
+        if judge.evaluator().is_irregular() {
             "irregular sea: RMS, pitch in deg"
         } else {
             "regular waves: RAOs"
         },
-        t.scale
+        t.scale,
+        t.evaluator
     );
     let mut head = format!(
         "{:<34} {:>7} {:>7} {:>7}",

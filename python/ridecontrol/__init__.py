@@ -157,8 +157,8 @@ def grid(first: float, last: float, count: int) -> np.ndarray:
 
 def rao(scn, *, wavelength_over_length=None, omega_rad_s=None, omega_e_rad_s=None) -> dict:
     """Heave and pitch RAOs of the naked hull (``ridecontrol rao``) on one grid: wavelength
-    over waterline length (default ``grid(0.5, 3.0, 26)``, the CLI's), wave frequencies
-    [rad/s] or encounter frequencies [rad/s].
+    over waterline length, wave frequencies [rad/s] or encounter frequencies [rad/s]; by
+    default the CLI's grid (81 wave frequencies uniform in omega from lambda/L 0.5 to 3.0).
 
     Returns arrays ``wavelength_over_length``, ``omega_rad_s``, ``omega_e_rad_s``,
     ``heave_rao_m_per_m`` (|eta3|/zeta_a), ``heave_phase_deg``, ``pitch_rao_per_k``
@@ -181,7 +181,7 @@ def rao(scn, *, wavelength_over_length=None, omega_rad_s=None, omega_e_rad_s=Non
             "rao: give one of wavelength_over_length, omega_rad_s, omega_e_rad_s",
             given[1][0],
         )
-    axis, values = given[0] if given else ("wavelength_over_length", grid(0.5, 3.0, 26))
+    axis, values = given[0] if given else ("default", [])
     values = np.atleast_1d(np.asarray(values, dtype=float))
     return dict(_rc.rao(scn, axis, values.tolist()))
 
@@ -261,13 +261,14 @@ def _pair(name, v):
     return (lo, hi)
 
 
-def study(scn, *, co_design=False, evaluator=None, lt_m=None, at_m2=None, af_m2=None) -> Study:
+def study(scn, *, co_design=None, evaluator=None, lt_m=None, at_m2=None, af_m2=None) -> Study:
     """The design problem ``ridecontrol optimize`` solves for this scenario, as a picklable
     callable: ``study(points)`` evaluates a list of decision vectors (``study.variables``:
     ``l_t_m``, ``at_m2``, ``af_m2`` and, with ``co_design``, the four rate gains) and returns
     one outcome per point, ``("ok", f, g)``, ``("error", msg)`` or ``("panic", msg)``.
 
-    Options as the CLI's: ``co_design``, ``evaluator`` (``"time-domain"``,
+    Options as the CLI's: ``co_design`` (default: the scenario's ``design.co_design``, as
+    ``ridecontrol optimize``; ``True``/``False`` as ``--co-design``/``--fixed-gains``), ``evaluator`` (``"time-domain"``,
     ``"frequency-domain"``; default time-domain for an irregular design sea with run
     sections), bounds overrides ``lt_m``, ``at_m2``, ``af_m2`` as ``(lo, hi)``.
 
@@ -283,7 +284,7 @@ def study(scn, *, co_design=False, evaluator=None, lt_m=None, at_m2=None, af_m2=
         lt_m=_pair("lt_m", lt_m),
         at_m2=_pair("at_m2", at_m2),
         af_m2=_pair("af_m2", af_m2),
-        co_design=bool(co_design),
+        co_design=None if co_design is None else bool(co_design),
         evaluator=evaluator,
     )
 

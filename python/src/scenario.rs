@@ -7,8 +7,8 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use ridecontrol::hydro::{
-    build_database_at, omega_from_encounter, omega_from_wavelength_ratio, raos, FrankSections,
-    HydroDatabase,
+    build_database_at, default_rao_omegas, omega_from_encounter, omega_from_wavelength_ratio, raos,
+    FrankSections, HydroDatabase,
 };
 use ridecontrol::log::LogFile;
 use ridecontrol::log::McapLogger;
@@ -213,13 +213,20 @@ fn rao<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = guarded(py, || {
         let field = axis.as_str();
-        if !["wavelength_over_length", "omega_rad_s", "omega_e_rad_s"].contains(&field) {
+        if ![
+            "default",
+            "wavelength_over_length",
+            "omega_rad_s",
+            "omega_e_rad_s",
+        ]
+        .contains(&field)
+        {
             return Err(Error::input(
-                format!("`axis` = {axis:?}: expected wavelength_over_length, omega_rad_s or omega_e_rad_s"),
+                format!("`axis` = {axis:?}: expected default, wavelength_over_length, omega_rad_s or omega_e_rad_s"),
                 Some("axis"),
             ));
         }
-        if values.is_empty()
+        if field != "default" && values.is_empty()
             || values.len() > 2000
             || values.iter().any(|v| !(v.is_finite() && *v > 0.0))
         {
@@ -231,6 +238,7 @@ fn rao<'py>(
         let s = &scn.loaded.scenario;
         let g = s.water.g_m_s2;
         let omegas: Vec<f64> = match field {
+            "default" => default_rao_omegas(s.vessel.hull.length_m(), g),
             "omega_rad_s" => values.clone(),
             "omega_e_rad_s" => {
                 let mut om = Vec::with_capacity(values.len());

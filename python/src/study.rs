@@ -70,8 +70,8 @@ struct Spec {
     lt_m: Option<(f64, f64)>,
     at_m2: Option<(f64, f64)>,
     af_m2: Option<(f64, f64)>,
-    /// Optimise the rate gains too.
-    co_design: bool,
+    /// Optimise the rate gains too (`None`: the scenario's `design.co_design`).
+    co_design: Option<bool>,
     /// `time-domain`, `frequency-domain` or the scenario's default.
     evaluator: Option<String>,
 }
@@ -107,7 +107,8 @@ fn build(key: &str, spec: &Spec, db: HydroDatabase) -> Result<Prepared> {
     let text = serde_json::to_string(&spec.scenario).map_err(|e| Error::Run(e.to_string()))?;
     let loaded = LoadedScenario::from_text(&text, &spec.origin, Path::new("."))?;
     let setup = DesignSetup::with_database(loaded, db)?;
-    let mut bounds = setup.section.bounds;
+    // the bounds of `optimize`: the scenario's, with its gain-bound rule applied
+    let mut bounds = setup.bounds()?;
     if let Some(b) = spec.lt_m {
         bounds.l_t_m = b;
     }
@@ -117,7 +118,8 @@ fn build(key: &str, spec: &Spec, db: HydroDatabase) -> Result<Prepared> {
     if let Some(b) = spec.af_m2 {
         bounds.af_m2 = b;
     }
-    let problem = setup.problem(bounds, spec.co_design, choice(spec.evaluator.as_deref())?)?;
+    let co_design = spec.co_design.unwrap_or(setup.section.co_design);
+    let problem = setup.problem(bounds, co_design, choice(spec.evaluator.as_deref())?)?;
     BUILDS.fetch_add(1, Ordering::Relaxed);
     Ok(Prepared {
         key: key.to_string(),
@@ -220,14 +222,14 @@ impl Study {
     /// The study of scenario `scn` with the options of `ridecontrol optimize` (bounds
     /// overrides, co-design, evaluator); the problem is built here once, which validates it.
     #[staticmethod]
-    #[pyo3(signature = (scn, lt_m=None, at_m2=None, af_m2=None, co_design=false, evaluator=None))]
+    #[pyo3(signature = (scn, lt_m=None, at_m2=None, af_m2=None, co_design=None, evaluator=None))]
     fn create(
         py: Python<'_>,
         scn: &PyScenario,
         lt_m: Option<(f64, f64)>,
         at_m2: Option<(f64, f64)>,
         af_m2: Option<(f64, f64)>,
-        co_design: bool,
+        co_design: Option<bool>,
         evaluator: Option<String>,
     ) -> PyResult<Self> {
         guarded(py, || {
@@ -263,6 +265,20 @@ impl Study {
         let outcomes = guarded(py, || {
             detached(py, || {
                 let p = self.problem()?;
+                let names = p.problem.variable_names();
+                for (i, x) in points.iter().enumerate() {
+                    if x.len() != names.len() {
+                        return Err(Error::input(
+                            format!(
+                                "`points[{i}]` has {} values: expected {} ({})",
+                                x.len(),
+                                names.len(),
+                                names.join(", ")
+                            ),
+                            Some(&format!("points[{i}]")),
+                        ));
+                    }
+                }
                 Ok(points
                     .iter()
                     .map(|x| evaluate_point(&p.problem, x))

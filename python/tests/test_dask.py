@@ -38,9 +38,8 @@ def test_dask_optimize_equals_the_cli_and_builds_once_per_worker(cluster, cli_ru
 def test_dask_evaluate_equals_in_process(cluster):
     _, client = cluster
     rng = np.random.default_rng(3)
-    x = np.column_stack(
-        [rng.uniform(0.5, 2.0, 12), rng.uniform(0.01, 0.08, 12), rng.uniform(0.01, 0.08, 12)]
-    )
+    lo, hi = np.array(rc.study(SCN).bounds).T
+    x = lo + (hi - lo) * rng.uniform(size=(12, len(lo)))
     a = rcd.evaluate(client, SCN, x)
     b = rc.evaluate(SCN, x)
     assert a["records"] == b["records"]

@@ -19,7 +19,8 @@ def test_optimize_in_process_equals_the_cli(cli_run, scn, tmp_path):
     assert r.archive == [json.loads(x) for x in lines]
     assert r.recommended_scenario == json.loads((cli_run / "recommended.json").read_text())
     assert r.evaluations == POP * GENS - r.cache_hits
-    assert r.front_f.shape == (len(r.pareto["points"]), 2)
+    # the bundled defaults: heave, pitch and appendage drag
+    assert r.front_f.shape == (len(r.pareto["points"]), 3)
     # without out_dir: nothing written, same result; one thread: the same again
     r2 = rc.optimize(scn, POP, GENS, SEED, threads=1)
     assert r2.pareto == r.pareto and r2.archive == r.archive
@@ -68,16 +69,18 @@ def test_evaluate_gives_the_archived_numbers(cli_run, scn):
             for k in ("x", "f", "g", "cv", "status", "message"):
                 assert q[k] == r[k], k
         assert np.array_equal(e["f"], np.array([r["f"] for r in recs]))
-        assert e["variables"] == ["l_t_m", "at_m2", "af_m2"] and e["evaluator"] == "time-domain"
+        # co-design (the scenario's default): the geometry and the four rate gains
+        assert e["variables"][:3] == ["l_t_m", "at_m2", "af_m2"] and len(e["variables"]) == 7
+        assert e["evaluator"] == "time-domain"
     by_name = rc.evaluate(scn, [dict(zip(e["variables"], x)) for x in xs[:2]])
     assert np.array_equal(by_name["g"], e["g"][:2])
 
 
 def test_bad_study_input_raises_input_error(scn):
     with pytest.raises(rc.InputError) as e:
-        rc.evaluate(scn, [[1.0, 0.5, 0.02]])
+        rc.evaluate(scn, [[1.0, 0.5, 0.02, 0.0, 0.0, 0.0, 0.0]])
     assert e.value.field == "designs[0][1]"
-    with pytest.raises(rc.InputError, match="expected 3"):
+    with pytest.raises(rc.InputError, match="expected 7"):
         rc.evaluate(scn, [[1.0, 0.02]])
     with pytest.raises(rc.InputError) as e:
         rc.optimize(scn, 7, 2, 1)
@@ -101,7 +104,11 @@ def test_a_study_is_one_picklable_function_built_once_per_process(scn):
     assert st.key in keys
     st2 = pickle.loads(pickle.dumps(st))
     assert st2.key == st.key and st2.nbytes == st.nbytes
-    assert st2([[1.0, 0.02, 0.02]]) == st([[1.0, 0.02, 0.02]])
+    x = [1.0, 0.02, 0.02, 0.5, 0.5, -0.2, 0.3]
+    assert st2([x]) == st([x])
     assert _ridecontrol.cache_info()[0] == builds, "no rebuild for a copy"
-    (tag, f, g), = st([[1.0, 0.02, 0.02]])
-    assert tag == "ok" and len(f) == 2 and len(g) == len(st.constraints)
+    (tag, f, g), = st([x])
+    assert tag == "ok" and len(f) == 3 and len(g) == len(st.constraints)
+    with pytest.raises(rc.InputError) as e:
+        st([[1.0, 0.02, 0.02]])
+    assert e.value.field == "points[0]" and "expected 7" in str(e.value)

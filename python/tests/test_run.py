@@ -86,7 +86,8 @@ def test_run_bad_overrides_and_divergence(rcs, cli, tmp_path):
     msg = str(e.value)
     assert "diverged at t = " in msg and f"log with the failure recorded: `{log}`" in msg
     # the CLI's message, but for the origin and the log's name
-    expect = p.stderr.strip().removeprefix("error: ")
+    # the CLI prints the database's warning lines first; the error is the last message
+    expect = p.stderr[p.stderr.rindex("error: ") + len("error: "):].strip()
     expect = expect.replace(str(path), "<dict diverge>").replace(str(tmp_path / "cli.mcap"), str(log))
     assert msg == expect
     assert log.exists()

@@ -46,7 +46,10 @@ pub use database::{
 pub use frank::FrankSections;
 pub use input::{HydroInput, HydroSettings};
 pub use interaction::{interaction_criterion, InteractionCriterion, MIN_GAP_ROUND_TRIPS};
-pub use rao::{motion, omega_from_encounter, omega_from_wavelength_ratio, raos, RaoPoint};
+pub use rao::{
+    default_rao_omegas, motion, omega_from_encounter, omega_from_wavelength_ratio, raos, RaoPoint,
+    DEFAULT_RAO_LAMBDA_OVER_L, DEFAULT_RAO_POINTS,
+};
 
 /// The database of `input` at its own wave frequencies, with the production section solver
 /// (Frank close-fit sections with the Ohmatsu lid, [`FrankSections`]).

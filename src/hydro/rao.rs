@@ -67,6 +67,25 @@ pub fn omega_from_wavelength_ratio(ratio: f64, length_m: f64, g: f64) -> f64 {
     (2.0 * std::f64::consts::PI * g / (ratio * length_m)).sqrt()
 }
 
+/// λ/L range of the default RAO grid ([`default_rao_omegas`]).
+pub const DEFAULT_RAO_LAMBDA_OVER_L: (f64, f64) = (0.5, 3.0);
+
+/// Points of the default RAO grid ([`default_rao_omegas`]).
+pub const DEFAULT_RAO_POINTS: usize = 81;
+
+/// The default RAO grid of a hull of waterline length `length_m`: [`DEFAULT_RAO_POINTS`]
+/// wave frequencies uniform in ω from λ/L 0.5 to 3.0 (λ/L increasing). Uniform in ω rather
+/// than in λ/L, so that the encounter frequency steps evenly across the heave and pitch
+/// peaks (26 points uniform in λ/L stepped ω_e by 1.7 rad/s there on Wigley III).
+pub fn default_rao_omegas(length_m: f64, g: f64) -> Vec<f64> {
+    let (r_lo, r_hi) = DEFAULT_RAO_LAMBDA_OVER_L;
+    let hi = omega_from_wavelength_ratio(r_lo, length_m, g);
+    let lo = omega_from_wavelength_ratio(r_hi, length_m, g);
+    (0..DEFAULT_RAO_POINTS)
+        .map(|i| hi + (lo - hi) * i as f64 / (DEFAULT_RAO_POINTS - 1) as f64)
+        .collect()
+}
+
 /// Wave frequency ω giving encounter frequency `omega_e` at speed `u`, heading `beta`:
 /// the root of `ω − ω²U cos β/g = ω_e` that tends to ω_e as U → 0. `None` when no wave
 /// frequency gives that ω_e (following seas beyond the maximum `g/(4U cos β)`).

@@ -149,6 +149,8 @@ fn bare_database(radiation: Vec<SpeedRadiation>) -> HydroDatabase {
         a_infinite_at_speed: None,
         b_infinite_at_speed: None,
         warnings: vec![],
+        method: None,
+        method_reason: None,
         warning_summary: vec![],
     }
 }

@@ -1,12 +1,13 @@
-//! `ridecontrol hydro SCENARIO.json [--out db.json] [--force]`: build the frequency-domain
-//! database of a scenario (strip theory on Frank sections) and write it as JSON.
+//! `ridecontrol hydro SCENARIO.json [--out db.json] [--method strip|2.5d|auto] [--force]`:
+//! build the frequency-domain database of a scenario (strip theory on Frank sections, or 2.5-D
+//! high-speed theory, as `hydro.method` or `--method` says) and write it as JSON.
 
 use super::io::{check_overwrite, write_json};
 use super::{CmdResult, Failure};
 use anyhow::Result;
 use ridecontrol::hydro::HydroDatabase;
 use ridecontrol::scenario::load::LoadedScenario;
-use ridecontrol::scenario::Scenario;
+use ridecontrol::scenario::{MethodSpec, Scenario};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `hydro`.
@@ -17,20 +18,29 @@ pub struct HydroArgs {
     /// Output database [default: <scenario stem>.hydro.json in the current folder].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Hydrodynamic provider, overriding the scenario's `hydro.method`: `strip`, `2.5d`
+    /// (head seas, Fn >= 0.2, a hull with a fine bow) or `auto` (2.5-D in head seas at
+    /// Fn >= 0.4 when the bow allows it, strip theory otherwise).
+    #[arg(long)]
+    pub method: Option<MethodSpec>,
     /// Overwrite the output if it exists.
     #[arg(long)]
     pub force: bool,
 }
 
-/// Read and validate a scenario; errors name the scenario or hull file, the field and the
-/// accepted range.
-pub fn load_scenario(path: &Path) -> Result<Scenario> {
-    Ok(load(path)?.scenario)
-}
-
 /// Read and validate a scenario, keeping what it was read from.
 pub fn load(path: &Path) -> Result<LoadedScenario> {
     LoadedScenario::from_path(path).map_err(anyhow::Error::new)
+}
+
+/// Read and validate a scenario with the provider `method` instead of its `hydro.method`
+/// (when given).
+pub fn load_with_method(path: &Path, method: Option<MethodSpec>) -> Result<Scenario> {
+    let loaded = load(path)?;
+    Ok(match method {
+        Some(m) => loaded.with_method(m).map_err(anyhow::Error::new)?.scenario,
+        None => loaded.scenario,
+    })
 }
 
 /// "on", "off", or the `auto` decision with its round-trip number.
@@ -57,7 +67,7 @@ pub fn compute(scenario: &Scenario) -> Result<HydroDatabase, Failure> {
 
 /// Run `hydro`.
 pub fn run(args: HydroArgs) -> CmdResult {
-    let scenario = load_scenario(&args.scenario)?;
+    let scenario = load_with_method(&args.scenario, args.method)?;
     let out = args.out.clone().unwrap_or_else(|| {
         let stem = args
             .scenario
@@ -91,16 +101,30 @@ pub fn run(args: HydroArgs) -> CmdResult {
         db.length_m, hs.volume_m3, hs.displacement_kg, db.rho_kg_m3, db.mass_kg,
         scenario.vessel.lcg_m, scenario.vessel.kyy_m
     );
-    println!(
-        "  {} stations x {} panels/side, interaction {}, {} wave frequencies {:.3}..{:.3} rad/s, {} zero-speed radiation frequencies",
-        scenario.hydro.stations,
-        scenario.hydro.panels_per_side,
-        interaction_label(&scenario),
-        db.len(),
+    let (wlo, whi) = (
         db.omega_rad_s.iter().copied().fold(f64::INFINITY, f64::min),
         db.omega_rad_s.iter().copied().fold(0.0, f64::max),
-        db.radiation.len()
     );
+    match scenario.method {
+        ridecontrol::hydro::HydroMethod::Strip => println!(
+            "  strip theory: {} stations x {} panels/side, interaction {}, {} wave frequencies {:.3}..{:.3} rad/s, {} zero-speed radiation frequencies",
+            scenario.hydro.stations,
+            scenario.hydro.panels_per_side,
+            interaction_label(&scenario),
+            db.len(),
+            wlo,
+            whi,
+            db.radiation.len()
+        ),
+        ridecontrol::hydro::HydroMethod::HighSpeed => println!(
+            "  2.5-D theory: {} body panels/side, {} wave frequencies {:.3}..{:.3} rad/s, {} at-speed radiation frequencies",
+            scenario.highspeed.body_panels_per_side,
+            db.len(),
+            wlo,
+            whi,
+            db.radiation_at_speed.len()
+        ),
+    }
     println!(
         "  C33 {:.4e} N/m, C55 {:.4e} N m/rad; {} warning(s); {:.2} s; wrote `{}`",
         db.c33,

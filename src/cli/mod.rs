@@ -43,6 +43,18 @@ pub fn print_database_warnings(db: &ridecontrol::hydro::HydroDatabase) {
     print_database_warnings_in_sea(db, None);
 }
 
+/// Print the provider that built a database to stderr, one line:
+/// `hydro: <method> (<reason>)` (the reason of an `"auto"` choice, or "given" for a method
+/// set explicitly); nothing for a database file written before the method was recorded.
+pub fn print_hydro_method(db: &ridecontrol::hydro::HydroDatabase) {
+    if let Some(m) = &db.method {
+        eprintln!(
+            "hydro: {m} ({})",
+            db.method_reason.as_deref().unwrap_or("given")
+        );
+    }
+}
+
 /// [`print_database_warnings`] for a run in the sea `field`: each kind about encounter
 /// frequencies also says which share of the sea's wave variance lies at the wave frequencies
 /// concerned.
@@ -50,6 +62,7 @@ pub fn print_database_warnings_in_sea(
     db: &ridecontrol::hydro::HydroDatabase,
     field: Option<&ridecontrol::waves::WaveField>,
 ) {
+    print_hydro_method(db);
     let verbose = VERBOSE.load(std::sync::atomic::Ordering::Relaxed);
     let summarised = !verbose && !db.warning_summary.is_empty();
     for (i, line) in db.warning_lines(verbose).into_iter().enumerate() {
@@ -89,7 +102,7 @@ enum Command {
     Run(run::RunArgs),
     /// Export the linear plant of a scenario (continuous and discrete A, B, C, D).
     Model(model::ModelArgs),
-    /// Build the frequency-domain hydrodynamic database of a scenario (strip theory).
+    /// Build the frequency-domain hydrodynamic database of a scenario (strip or 2.5-D theory).
     Hydro(hydro::HydroArgs),
     /// Heave and pitch RAOs of the naked hull.
     Rao(rao::RaoArgs),

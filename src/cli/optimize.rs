@@ -45,7 +45,9 @@ pub(super) fn setup_failure(e: SetupError) -> Failure {
 /// run` would: one scenario format); build (or read) its database.
 pub(super) fn load(path: &Path) -> Result<Setup, Failure> {
     let loaded = super::hydro::load(path)?;
-    DesignSetup::new(loaded).map_err(setup_failure)
+    let setup = DesignSetup::new(loaded).map_err(setup_failure)?;
+    super::print_hydro_method(&setup.db);
+    Ok(setup)
 }
 
 /// Read and validate a scenario file (every section, the `design` section included) and get

@@ -1,19 +1,21 @@
 //! `ridecontrol rao SCENARIO.json [--wavelength-over-length a:b:n | --omega-rad-s a:b:n |
-//! --omega-e-rad-s a:b:n] [--format table|json|csv] [--plot FILE.svg] [--force]`: heave and
-//! pitch RAOs of the naked hull.
+//! --omega-e-rad-s a:b:n] [--method strip|2.5d|auto|strip,2.5d] [--format table|json|csv]
+//! [--plot FILE.svg] [--force]`: heave and pitch RAOs of the naked hull, by one provider or
+//! several (a comma list: one table each, a `method` column in csv and json, one colour per
+//! method in the plot).
 //!
 //! Heave `|η3|/ζa`, pitch `|η5|/(kζa)`; phases relative to the wave crest at the LCG, pitch
 //! phase reported for **bow-up positive** pitch (the hydrodynamics use bow-down).
 
-use super::hydro::load_scenario;
+use super::hydro::load_with_method;
 use super::io::{check_overwrite, write_atomic};
 use super::{CmdResult, Failure};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use ridecontrol::hydro::{
-    build_database_at, omega_from_encounter, omega_from_wavelength_ratio, raos, FrankSections,
-    RaoPoint,
+    database_at, omega_from_encounter, omega_from_wavelength_ratio, raos, RaoPoint,
 };
+use ridecontrol::scenario::MethodSpec;
 use std::path::PathBuf;
 
 /// Output format.
@@ -44,6 +46,10 @@ pub struct RaoArgs {
     /// Grid of encounter frequencies [rad/s], `first:last:count`.
     #[arg(long)]
     pub omega_e_rad_s: Option<String>,
+    /// Hydrodynamic provider(s), overriding the scenario's `hydro.method`: `strip`, `2.5d`,
+    /// `auto`, or a comma list (`strip,2.5d`) to compute and compare each.
+    #[arg(long)]
+    pub method: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -119,9 +125,31 @@ fn phase_deg(c: num_complex::Complex64) -> f64 {
     c.arg().to_degrees()
 }
 
+/// Parse `--method`: one provider or a comma list (duplicates dropped, order kept).
+fn parse_methods(text: &str) -> Result<Vec<MethodSpec>> {
+    let mut out: Vec<MethodSpec> = Vec::new();
+    for part in text.split(',') {
+        let m: MethodSpec = part
+            .parse()
+            .map_err(|e| anyhow!("`--method` = \"{text}\": {e} (or a comma list of them)"))?;
+        if !out.contains(&m) {
+            out.push(m);
+        }
+    }
+    Ok(out)
+}
+
 /// Run `rao`.
 pub fn run(args: RaoArgs) -> CmdResult {
-    let mut scenario = load_scenario(&args.scenario)?;
+    let methods: Vec<Option<MethodSpec>> = match &args.method {
+        Some(t) => parse_methods(t)?.into_iter().map(Some).collect(),
+        None => vec![None],
+    };
+    let mut scenarios = Vec::with_capacity(methods.len());
+    for m in &methods {
+        scenarios.push(load_with_method(&args.scenario, *m)?);
+    }
+    let mut scenario = scenarios[0].clone();
     // RAOs need the encounter-frequency coefficients only: no zero-speed radiation grid (it
     // serves the time-domain kernel fits)
     scenario.hydro.radiation_frequencies = 0;
@@ -159,22 +187,95 @@ pub fn run(args: RaoArgs) -> CmdResult {
     if let Some(p) = &args.plot {
         check_overwrite(p, args.force)?;
     }
-    let db = build_database_at(&scenario.hydro_input(), &FrankSections::default(), &omegas)
-        .map_err(Failure::runtime)?;
-    let pts = raos(&db);
-    super::print_database_warnings(&db);
-    print_points(&pts, args.format);
+    let mut sets: Vec<(String, Vec<RaoPoint>)> = Vec::with_capacity(scenarios.len());
+    for mut sc in scenarios {
+        sc.hydro.radiation_frequencies = 0;
+        let db = database_at(&sc.hydro_input(), &omegas).map_err(Failure::runtime)?;
+        super::print_database_warnings(&db);
+        let name = db
+            .method
+            .clone()
+            .unwrap_or_else(|| sc.method.name().to_string());
+        if sets.iter().any(|(n, _)| *n == name) {
+            // `auto` resolved to a method already listed
+            continue;
+        }
+        sets.push((name, raos(&db)));
+    }
+    let several = sets.len() > 1;
+    print_points(&sets, args.format, several);
     if let Some(p) = &args.plot {
-        let svg = plot_svg(&pts, axis, &scenario.name).map_err(Failure::runtime)?;
+        let svg = plot_svg(&sets, axis, &scenario.name).map_err(Failure::runtime)?;
         write_atomic(p, svg.as_bytes())?;
         eprintln!("wrote `{}`", p.display());
     }
     Ok(())
 }
 
-fn print_points(pts: &[RaoPoint], format: Format) {
+fn print_points(sets: &[(String, Vec<RaoPoint>)], format: Format, several: bool) {
     match format {
         Format::Table => {
+            for (i, (name, pts)) in sets.iter().enumerate() {
+                if several {
+                    if i > 0 {
+                        println!();
+                    }
+                    println!("method: {name}");
+                }
+                print_table(pts);
+            }
+        }
+        Format::Csv => {
+            let m = if several { "method," } else { "" };
+            println!("{m}wavelength_over_length,omega_rad_s,omega_e_rad_s,heave_rao_m_per_m,heave_phase_deg,pitch_rao_per_k,pitch_phase_bow_up_deg");
+            for (name, pts) in sets {
+                let m = if several { format!("{name},") } else { String::new() };
+                for p in pts {
+                    println!(
+                        "{m}{},{},{},{},{},{},{}",
+                        p.wavelength_over_length,
+                        p.omega_rad_s,
+                        p.omega_e_rad_s,
+                        p.heave_amplitude,
+                        phase_deg(p.heave),
+                        p.pitch_amplitude,
+                        phase_deg(-p.pitch)
+                    );
+                }
+            }
+        }
+        Format::Json => {
+            let v: Vec<serde_json::Value> = sets
+                .iter()
+                .flat_map(|(name, pts)| {
+                    pts.iter().map(move |p| {
+                        let mut o = serde_json::json!({
+                            "wavelength_over_length": p.wavelength_over_length,
+                            "omega_rad_s": p.omega_rad_s,
+                            "omega_e_rad_s": p.omega_e_rad_s,
+                            "heave_rao_m_per_m": p.heave_amplitude,
+                            "heave_phase_deg": phase_deg(p.heave),
+                            "pitch_rao_per_k": p.pitch_amplitude,
+                            "pitch_phase_bow_up_deg": phase_deg(-p.pitch),
+                        });
+                        if several {
+                            o["method"] = serde_json::Value::String(name.clone());
+                        }
+                        o
+                    })
+                })
+                .collect();
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&v).unwrap_or_else(|_| "[]".into())
+            );
+        }
+    }
+}
+
+fn print_table(pts: &[RaoPoint]) {
+    {
+        {
             println!(
                 "{:>8} {:>10} {:>11} {:>9} {:>10} {:>9} {:>10}",
                 "lambda/L", "omega", "omega_e", "heave", "heave_ph", "pitch", "pitch_ph"
@@ -197,53 +298,26 @@ fn print_points(pts: &[RaoPoint], format: Format) {
             }
             println!("heave |eta3|/zeta_a; pitch |eta5|/(k zeta_a); phases vs the wave crest at the LCG, pitch bow-up positive");
         }
-        Format::Csv => {
-            println!("wavelength_over_length,omega_rad_s,omega_e_rad_s,heave_rao_m_per_m,heave_phase_deg,pitch_rao_per_k,pitch_phase_bow_up_deg");
-            for p in pts {
-                println!(
-                    "{},{},{},{},{},{},{}",
-                    p.wavelength_over_length,
-                    p.omega_rad_s,
-                    p.omega_e_rad_s,
-                    p.heave_amplitude,
-                    phase_deg(p.heave),
-                    p.pitch_amplitude,
-                    phase_deg(-p.pitch)
-                );
-            }
-        }
-        Format::Json => {
-            let v: Vec<serde_json::Value> = pts
-                .iter()
-                .map(|p| {
-                    serde_json::json!({
-                        "wavelength_over_length": p.wavelength_over_length,
-                        "omega_rad_s": p.omega_rad_s,
-                        "omega_e_rad_s": p.omega_e_rad_s,
-                        "heave_rao_m_per_m": p.heave_amplitude,
-                        "heave_phase_deg": phase_deg(p.heave),
-                        "pitch_rao_per_k": p.pitch_amplitude,
-                        "pitch_phase_bow_up_deg": phase_deg(-p.pitch),
-                    })
-                })
-                .collect();
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&v).unwrap_or_else(|_| "[]".into())
-            );
-        }
     }
 }
 
-fn plot_svg(pts: &[RaoPoint], axis: Axis, title: &str) -> Result<String> {
+fn plot_svg(sets: &[(String, Vec<RaoPoint>)], axis: Axis, title: &str) -> Result<String> {
+    // one colour per method: heave solid, pitch dashed
+    const COLOURS: [RGBColor; 4] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+    ];
+    let several = sets.len() > 1;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| anyhow!("plot: {e}"))?;
-        let xs: Vec<f64> = pts.iter().map(|p| x_of(axis, p)).collect();
-        let (x0, x1) = xs
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+        let all = || sets.iter().flat_map(|(_, p)| p.iter());
+        let (x0, x1) = all()
+            .map(|p| x_of(axis, p))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                 (a.min(x), b.max(x))
             });
         let (x0, x1) = if x1 > x0 {
@@ -251,8 +325,7 @@ fn plot_svg(pts: &[RaoPoint], axis: Axis, title: &str) -> Result<String> {
         } else {
             (x0 - 0.5, x0 + 0.5)
         };
-        let ymax = pts
-            .iter()
+        let ymax = all()
             .map(|p| p.heave_amplitude.max(p.pitch_amplitude))
             .fold(0.0, f64::max)
             .max(1e-3)
@@ -275,21 +348,48 @@ fn plot_svg(pts: &[RaoPoint], axis: Axis, title: &str) -> Result<String> {
             .y_desc("heave |eta3|/zeta_a [m/m], pitch |eta5|/(k zeta_a) [-]")
             .draw()
             .map_err(|e| anyhow!("plot: {e}"))?;
-        let mut series: Vec<(f64, f64, f64)> = pts
-            .iter()
-            .map(|p| (x_of(axis, p), p.heave_amplitude, p.pitch_amplitude))
-            .collect();
-        series.sort_by(|a, b| a.0.total_cmp(&b.0));
-        chart
-            .draw_series(LineSeries::new(series.iter().map(|s| (s.0, s.1)), &BLUE))
-            .map_err(|e| anyhow!("plot: {e}"))?
-            .label("heave |eta3|/zeta_a [m/m]")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        chart
-            .draw_series(LineSeries::new(series.iter().map(|s| (s.0, s.2)), &RED))
-            .map_err(|e| anyhow!("plot: {e}"))?
-            .label("pitch |eta5|/(k zeta_a) [-]")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        for (i, (name, pts)) in sets.iter().enumerate() {
+            // a single method keeps the two-colour layout (heave blue, pitch red)
+            let (ch, cp) = if several {
+                (COLOURS[i % COLOURS.len()], COLOURS[i % COLOURS.len()])
+            } else {
+                (BLUE, RED)
+            };
+            let tag = if several {
+                format!("{name}: ")
+            } else {
+                String::new()
+            };
+            let mut series: Vec<(f64, f64, f64)> = pts
+                .iter()
+                .map(|p| (x_of(axis, p), p.heave_amplitude, p.pitch_amplitude))
+                .collect();
+            series.sort_by(|a, b| a.0.total_cmp(&b.0));
+            chart
+                .draw_series(LineSeries::new(
+                    series.iter().map(|s| (s.0, s.1)),
+                    ch.stroke_width(2),
+                ))
+                .map_err(|e| anyhow!("plot: {e}"))?
+                .label(format!("{tag}heave |eta3|/zeta_a [m/m]"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], ch.stroke_width(2))
+                });
+            let pitch = series.iter().map(|s| (s.0, s.2));
+            if several {
+                chart
+                    .draw_series(DashedLineSeries::new(pitch, 6, 4, cp.stroke_width(2)))
+                    .map_err(|e| anyhow!("plot: {e}"))?
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pitch, cp.stroke_width(2)))
+                    .map_err(|e| anyhow!("plot: {e}"))?
+            }
+            .label(format!("{tag}pitch |eta5|/(k zeta_a) [-]"))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 8, y)], cp.stroke_width(2))
+            });
+        }
         chart
             .configure_series_labels()
             .background_style(WHITE)

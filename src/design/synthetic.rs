@@ -185,6 +185,8 @@ pub fn model_wpc_database(froude: f64) -> HydroDatabase {
         warnings: vec![
             "synthetic database: made-up sectional coefficients, not a strip-theory result".into(),
         ],
+        method: None,
+        method_reason: None,
         warning_summary: vec![],
     };
     for (&w, &we) in omega.iter().zip(&omega_e) {
@@ -263,6 +265,8 @@ pub fn constant_coefficient_database(
         a_infinite_at_speed: None,
         b_infinite_at_speed: None,
         warnings: vec![],
+        method: None,
+        method_reason: None,
         warning_summary: vec![],
     }
 }

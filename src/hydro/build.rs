@@ -529,6 +529,11 @@ pub fn build_database_at<S: SectionModel>(
         radiation_at_speed: vec![],
         a_infinite_at_speed: None,
         b_infinite_at_speed: None,
+        method: Some(super::HydroMethod::Strip.name().to_string()),
+        method_reason: match input.method {
+            super::HydroMethod::Strip => input.method_reason.clone(),
+            super::HydroMethod::HighSpeed => None,
+        },
         warnings: Vec::new(),
         warning_summary: Vec::new(),
     };

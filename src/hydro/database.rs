@@ -203,6 +203,15 @@ pub struct HydroDatabase {
     /// section's). Optional: identified jointly with the kernels when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub b_infinite_at_speed: Option<[f64; 4]>,
+    /// The provider that built the database: `"strip"` (strip theory, Frank sections + STF)
+    /// or `"2.5d"` (2.5-D high-speed theory). Absent in files written before this field
+    /// existed (those are strip theory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
+    /// Why this provider was chosen, when the scenario's `hydro.method` was `"auto"` (the
+    /// criterion's numbers); absent for a method given explicitly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method_reason: Option<String>,
     /// Warnings from the solver (flagged frequencies, etc.), one line each with the frequency
     /// and the stations; empty when all checks passed.
     pub warnings: Vec<String>,

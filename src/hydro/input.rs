@@ -1,9 +1,11 @@
 //! What a hydrodynamic provider needs from a scenario: the hull, the mass properties, the
-//! speed, the heading, the water and the resolution. [`HydroInput`] is the hydro stage's own
+//! speed, the heading, the water, the resolution and the provider itself (the resolved
+//! method). [`HydroInput`] is the hydro stage's own
 //! input type, so the providers depend on nothing above them; `scenario/` maps a validated
 //! file to it ([`crate::scenario::Scenario::hydro_input`]).
 
-use super::InteractionCriterion;
+use super::highspeed::HighSpeedSettings;
+use super::{HydroMethod, InteractionCriterion};
 use crate::hull::Hull;
 
 /// Validated strip-theory resolution and frequency settings.
@@ -43,6 +45,14 @@ pub struct HydroInput {
     pub rho_kg_m3: f64,
     /// Acceleration of gravity \[m/s²\].
     pub g_m_s2: f64,
-    /// Resolution and frequencies.
+    /// Resolution and frequencies (strip theory; the wave frequencies and the count of extra
+    /// radiation frequencies serve both providers).
     pub settings: HydroSettings,
+    /// The provider that builds the database (resolved: `"auto"` already decided).
+    pub method: HydroMethod,
+    /// Why, when `"auto"` decided it (the criterion's numbers); `None` for a method given
+    /// explicitly.
+    pub method_reason: Option<String>,
+    /// Resolution of the 2.5-D provider (used when `method` is [`HydroMethod::HighSpeed`]).
+    pub highspeed: HighSpeedSettings,
 }

@@ -349,6 +349,8 @@ impl SyntheticHull {
             a_infinite_at_speed: None,
             b_infinite_at_speed: None,
             warnings: vec![],
+            method: None,
+            method_reason: None,
             warning_summary: vec![],
         };
         for &w in omega_rad_s {

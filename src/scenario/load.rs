@@ -315,6 +315,16 @@ impl LoadedScenario {
         }
     }
 
+    /// This scenario with the provider `spec` instead of the file's `hydro.method` (the
+    /// command line's `--method`), checked as [`Scenario::set_method`] does.
+    pub fn with_method(&self, spec: super::MethodSpec) -> Result<LoadedScenario, LoadError> {
+        let mut out = self.clone();
+        out.scenario
+            .set_method(&self.file, spec, super::MethodSource::CommandLine)
+            .map_err(|e| self.invalid(e))?;
+        Ok(out)
+    }
+
     /// The database built from the hull (ignores `design.database_file`).
     pub fn build_database(&self) -> Result<HydroDatabase, LoadError> {
         crate::hydro::database(&self.scenario.hydro_input()).map_err(|error| LoadError::Hydro {

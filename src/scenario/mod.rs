@@ -143,10 +143,32 @@ pub struct WaterSpec {
     pub g_m_s2: Option<f64>,
 }
 
-/// `hydro` section: strip-theory settings; every field optional.
+/// `hydro` section: the provider and its settings; every field optional.
+///
+/// `method` picks the provider: `"strip"` (strip theory, Frank sections + STF), `"2.5d"`
+/// (2.5-D high-speed theory, head seas, resolution in `highspeed`) or `"auto"` (default when
+/// absent: 2.5-D in head seas (within 1°) at Fn ≥ 0.4 on a hull whose bow section area is at
+/// most 5 % of the largest, strip theory otherwise; see [`crate::hydro::method`]).
+/// `interaction` is a strip-theory setting: the 2.5-D march contains the interaction (the
+/// waves of one demihull reach the other only downstream), so an explicit `interaction`
+/// with `"method": "2.5d"` is an error naming both fields, and with `"auto"` resolving to
+/// 2.5-D it is unused (the printed method line says so). `stations`, `panels_per_side` and
+/// `radiation_frequencies` are strip-theory resolution too (2.5-D takes the count of extra
+/// radiation frequencies for its at-speed grid); the wave frequencies serve both.
+///
+/// ```json
+/// "hydro": { "method": "2.5d", "frequencies": 60, "highspeed": { "body_panels_per_side": 24 } }
+/// ```
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HydroSpec {
+    /// Provider: `"strip"`, `"2.5d"` or `"auto"` (default when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<MethodSpec>,
+    /// Resolution of the 2.5-D provider (defaults: the converged resolution of its
+    /// convergence study), validated with [`HighSpeedSettings::validate`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub highspeed: Option<HighSpeedSettings>,
     /// Number of stations from transom to bow, 5..=401 (default 41).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stations: Option<usize>,
@@ -228,6 +250,57 @@ impl From<bool> for InteractionSpec {
 }
 
 pub use crate::hydro::HydroSettings;
+use crate::hydro::highspeed::HighSpeedSettings;
+use crate::hydro::{HydroMethod, MethodCriterion, FORCED_MIN_FROUDE, HEAD_SEAS_TOLERANCE_DEG};
+
+/// The `hydro.method` setting (and `--method` of the CLI): a provider, or the criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum MethodSpec {
+    /// Strip theory.
+    #[serde(rename = "strip")]
+    Strip,
+    /// 2.5-D high-speed theory.
+    #[serde(rename = "2.5d")]
+    HighSpeed,
+    /// [`MethodCriterion::auto`].
+    #[default]
+    #[serde(rename = "auto")]
+    Auto,
+}
+
+impl MethodSpec {
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodSpec::Strip => "strip",
+            MethodSpec::HighSpeed => "2.5d",
+            MethodSpec::Auto => "auto",
+        }
+    }
+}
+
+impl std::str::FromStr for MethodSpec {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "strip" => Ok(MethodSpec::Strip),
+            "2.5d" | "2.5D" => Ok(MethodSpec::HighSpeed),
+            "auto" => Ok(MethodSpec::Auto),
+            other => Err(format!(
+                "\"{other}\": expected one of \"strip\", \"2.5d\", \"auto\""
+            )),
+        }
+    }
+}
+
+/// Where a method choice came from (for messages).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodSource {
+    /// `hydro.method` of the scenario file (or its default).
+    File,
+    /// The command line (`--method`), overriding the file.
+    CommandLine,
+}
 
 /// Validated vessel: hull, mass properties and hydrostatics.
 #[derive(Debug, Clone, PartialEq)]
@@ -271,6 +344,13 @@ pub struct Scenario {
     pub water: Water,
     /// Strip-theory settings.
     pub hydro: HydroSettings,
+    /// The resolved provider.
+    pub method: HydroMethod,
+    /// Why (the `"auto"` criterion's numbers, and a note when a setting goes unused);
+    /// `None` for a method given explicitly.
+    pub method_reason: Option<String>,
+    /// 2.5-D resolution (`hydro.highspeed`, validated).
+    pub highspeed: HighSpeedSettings,
 }
 
 /// Where a validation error was found.
@@ -456,7 +536,13 @@ impl Scenario {
         if let Some(d) = &file.design {
             d.validate(-lcg, l - lcg).map_err(SC)?;
         }
-        Ok(Scenario {
+        let highspeed = file
+            .hydro
+            .as_ref()
+            .and_then(|h| h.highspeed)
+            .unwrap_or_default();
+        highspeed.validate().map_err(|e| SC(highspeed_invalid(e)))?;
+        let mut sc = Scenario {
             name: file.name.clone(),
             vessel: Vessel {
                 hull,
@@ -473,7 +559,133 @@ impl Scenario {
                 g_m_s2: g,
             },
             hydro,
-        })
+            method: HydroMethod::Strip,
+            method_reason: None,
+            highspeed,
+        };
+        let spec = file.hydro.as_ref().and_then(|h| h.method).unwrap_or_default();
+        sc.set_method(file, spec, MethodSource::File).map_err(SC)?;
+        Ok(sc)
+    }
+
+    /// Resolve the provider `spec` for this scenario (read from `file`): `"auto"` by the
+    /// criterion, a forced `"2.5d"` checked against the method's limits (head seas, a hull
+    /// whose march can start, Fn ≥ [`FORCED_MIN_FROUDE`]) and, from the file, against an
+    /// explicit `hydro.interaction`. From the command line an explicit `interaction` is
+    /// noted as unused instead.
+    pub fn set_method(
+        &mut self,
+        file: &ScenarioFile,
+        spec: MethodSpec,
+        source: MethodSource,
+    ) -> Result<(), InvalidInput> {
+        let crit = MethodCriterion::new(
+            &self.vessel.hull,
+            self.speed_mps,
+            self.heading_rad,
+            self.water.g_m_s2,
+        );
+        let method_field = match source {
+            MethodSource::File => "`hydro.method` = \"2.5d\"",
+            MethodSource::CommandLine => "`--method 2.5d`",
+        };
+        let interaction_given = file.hydro.as_ref().is_some_and(|h| h.interaction.is_some());
+        let unused = " (hydro.interaction unused: the 2.5-D march contains the interaction)";
+        let (method, reason) = match spec {
+            MethodSpec::Strip => (HydroMethod::Strip, None),
+            MethodSpec::Auto => {
+                let (m, mut r) = crit.auto();
+                if m == HydroMethod::HighSpeed && interaction_given {
+                    r.push_str(unused);
+                }
+                (m, Some(r))
+            }
+            MethodSpec::HighSpeed => {
+                if !crit.head_seas() {
+                    return Err(InvalidInput::new(
+                        "heading_deg",
+                        file.heading_deg,
+                        format!(
+                            "180 (head seas, within {HEAD_SEAS_TOLERANCE_DEG} deg) with \
+                             {method_field}: the 2.5-D solver supports head seas only (here \
+                             {:.1} deg off); use \"strip\" or \"auto\"",
+                            crit.heading_offset_deg
+                        ),
+                    ));
+                }
+                if !crit.bow_ok() {
+                    let (field, value) = match file.hull_file() {
+                        Some(p) => (
+                            "vessel.hull_file",
+                            format!("\"{p}\" (hull \"{}\")", self.vessel.hull.name),
+                        ),
+                        None => ("vessel.hull", format!("hull \"{}\"", self.vessel.hull.name)),
+                    };
+                    return Err(InvalidInput::new(
+                        field,
+                        value,
+                        format!(
+                            "a hull whose bow section area is at most {:.0} % of the largest \
+                             with {method_field} (here {:.1} %): the 2.5-D march starts from \
+                             calm water ahead of the bow; give the stem profile so the sections \
+                             vanish at the forward end, or use \"strip\" or \"auto\"",
+                            100.0 * crate::hydro::highspeed::MAX_BOW_AREA_RATIO,
+                            100.0 * crit.bow_area_ratio
+                        ),
+                    ));
+                }
+                if crit.froude < FORCED_MIN_FROUDE {
+                    let sp = &file.speed;
+                    let (field, value) = if let Some(f) = sp.froude {
+                        ("speed.froude", f)
+                    } else if let Some(u) = sp.speed_mps {
+                        ("speed.speed_mps", u)
+                    } else {
+                        ("speed.speed_kn", sp.speed_kn.unwrap_or(0.0))
+                    };
+                    return Err(InvalidInput::new(
+                        field,
+                        value,
+                        format!(
+                            "a speed giving Fn >= {FORCED_MIN_FROUDE} with {method_field} \
+                             (here Fn {:.3}): below it the waves run ahead of the ship over \
+                             the whole encounter band, which the 2.5-D march (no upstream \
+                             influence) cannot represent; use \"strip\" or \"auto\"",
+                            crit.froude
+                        ),
+                    ));
+                }
+                if interaction_given {
+                    match source {
+                        MethodSource::File => {
+                            return Err(InvalidInput::new(
+                                "hydro.interaction",
+                                "given",
+                                "absent with `hydro.method` = \"2.5d\": `hydro.interaction` is \
+                                 a strip-theory setting (the 2.5-D march contains the \
+                                 interaction: one demihull's waves reach the other only \
+                                 downstream)",
+                            ))
+                        }
+                        MethodSource::CommandLine => {
+                            (
+                            HydroMethod::HighSpeed,
+                            Some(
+                                "--method 2.5d; hydro.interaction unused: the 2.5-D march \
+                                 contains the interaction"
+                                    .to_string(),
+                            ),
+                        )
+                        }
+                    }
+                } else {
+                    (HydroMethod::HighSpeed, None)
+                }
+            }
+        };
+        self.method = method;
+        self.method_reason = reason;
+        Ok(())
     }
 
     /// Froude number on the waterline length.
@@ -497,7 +709,29 @@ impl Scenario {
             rho_kg_m3: self.water.rho_kg_m3,
             g_m_s2: self.water.g_m_s2,
             settings: self.hydro.clone(),
+            method: self.method,
+            method_reason: self.method_reason.clone(),
+            highspeed: self.highspeed,
         }
+    }
+}
+
+/// A 2.5-D settings error as an error of the scenario's `hydro.highspeed` section.
+fn highspeed_invalid(e: crate::hydro::highspeed::HighSpeedError) -> InvalidInput {
+    match e {
+        crate::hydro::highspeed::HighSpeedError::Invalid {
+            field,
+            value,
+            expected,
+        } => InvalidInput::new(
+            format!(
+                "hydro.highspeed.{}",
+                field.strip_prefix("settings.").unwrap_or(&field)
+            ),
+            value,
+            expected,
+        ),
+        other => InvalidInput::new("hydro.highspeed", "given", other.to_string()),
     }
 }
 

@@ -89,12 +89,31 @@ impl Default for HighSpeedSettings {
     }
 }
 
+/// Lowest frequency of the at-speed radiation grid, as a fraction of the lowest encounter
+/// frequency ([`HighSpeedSolver::database_for_fit`]).
+pub const AT_SPEED_LOW: f64 = 0.1;
+
+/// Highest frequency of the at-speed radiation grid, as a multiple of the highest encounter
+/// frequency.
+pub const AT_SPEED_HIGH: f64 = 4.0;
+
 /// Largest accepted step as a fraction of the leapfrog stability limit.
 pub const STABILITY_MARGIN: f64 = 0.9;
 
 /// Largest accepted bow section (at x = L) as a fraction of the largest section area: the
 /// march starts from calm water, so the section must (nearly) vanish at the bow.
 pub const MAX_BOW_AREA_RATIO: f64 = 0.05;
+
+/// Bow section area (at x = L) over the largest section area of `hull`, on the fine cut the
+/// solver checks ([`MAX_BOW_AREA_RATIO`]); 1 for a hull with no immersed section.
+pub fn bow_area_ratio(hull: &Hull) -> f64 {
+    let probe = hull.stations(201, 8);
+    let max_area = probe.iter().map(station_area).fold(0.0, f64::max);
+    if max_area <= 0.0 {
+        return 1.0;
+    }
+    probe.last().map(station_area).unwrap_or(0.0) / max_area
+}
 
 fn check_range(field: &str, v: f64, lo: f64, hi: f64, open_lo: bool) -> Result<(), HighSpeedError> {
     let ok = v.is_finite() && if open_lo { v > lo } else { v >= lo } && v <= hi;
@@ -700,12 +719,44 @@ impl HighSpeedSolver {
         i55_kg_m2: f64,
         omega_rad_s: &[f64],
     ) -> Result<HydroDatabase, HighSpeedError> {
+        self.database_for_fit(vessel, mass_kg, i55_kg_m2, omega_rad_s, 0)
+    }
+
+    /// [`HighSpeedSolver::database`] with the at-speed radiation grid the fluid-memory plant
+    /// fits (`radiation_at_speed`): every encounter frequency of the tables (their radiation
+    /// marches are reused, so only the tails cost extra marches) plus `tail_frequencies`
+    /// geometrically spaced points, half from [`AT_SPEED_LOW`] × min ω_e up to it, half from
+    /// max ω_e up to [`AT_SPEED_HIGH`] × max ω_e. `tail_frequencies` = 0: no grid (the
+    /// frequency domain only). The ω_e → ∞ limits are left to the fit
+    /// (`a_infinite_at_speed`, `b_infinite_at_speed` = `None`): the march has no
+    /// rigid-free-surface limit of its own.
+    pub fn database_for_fit(
+        &self,
+        vessel: &str,
+        mass_kg: f64,
+        i55_kg_m2: f64,
+        omega_rad_s: &[f64],
+        tail_frequencies: usize,
+    ) -> Result<HydroDatabase, HighSpeedError> {
         Self::check_freqs("omega_rad_s", omega_rad_s)?;
         check_range("mass_kg", mass_kg, 0.0, f64::MAX, true)?;
         check_range("i55_kg_m2", i55_kg_m2, 0.0, f64::MAX, true)?;
         let we: Vec<f64> = omega_rad_s.iter().map(|&w| self.encounter(w)).collect();
+        let tails: Vec<f64> = if tail_frequencies == 0 {
+            Vec::new()
+        } else {
+            let lo = we.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = we.iter().copied().fold(0.0, f64::max);
+            let n_low = tail_frequencies / 2;
+            let n_high = tail_frequencies - n_low;
+            let mut t = crate::hydro::radiation_grid(AT_SPEED_LOW * lo, lo, n_low + 1);
+            t.pop();
+            t.extend(crate::hydro::radiation_grid(hi, AT_SPEED_HIGH * hi, n_high + 1).into_iter().skip(1));
+            t
+        };
         let mut forcings: Vec<Forcing> = we
             .iter()
+            .chain(tails.iter())
             .flat_map(|&w| {
                 [false, true].map(|times_x| Forcing::Radiation {
                     omega_e: w,
@@ -720,8 +771,9 @@ impl HighSpeedSolver {
         }));
         let cols = self.run(&forcings)?;
         let n = omega_rad_s.len();
+        let nr = n + tails.len();
         let x = self.x_quad();
-        let exc = self.assemble_excitation(omega_rad_s, &cols[2 * n..]);
+        let exc = self.assemble_excitation(omega_rad_s, &cols[2 * nr..]);
         let r = self.restoring();
         let mut warnings = Vec::new();
         let tau_min_design = self.settings.tau_min;
@@ -776,14 +828,37 @@ impl HighSpeedSolver {
             radiation_at_speed: Vec::new(),
             a_infinite_at_speed: None,
             b_infinite_at_speed: None,
+            method: Some("2.5d".to_string()),
+            method_reason: None,
             warnings,
             warning_summary: vec![],
         };
-        for j in 0..n {
-            let c =
-                radiation_coefficients(&x, &cols[2 * j], &cols[2 * j + 1], self.u, we[j], self.rho);
-            db.push_coefficients(&c);
+        let mut grid: Vec<crate::hydro::SpeedRadiation> = Vec::with_capacity(if tails.is_empty() { 0 } else { nr });
+        for (j, &w) in we.iter().chain(tails.iter()).enumerate() {
+            let c = radiation_coefficients(&x, &cols[2 * j], &cols[2 * j + 1], self.u, w, self.rho);
+            if j < n {
+                db.push_coefficients(&c);
+            }
+            if !tails.is_empty() {
+                grid.push(crate::hydro::SpeedRadiation::new(w, &c));
+            }
         }
+        grid.sort_by(|a, b| a.omega_e_rad_s.total_cmp(&b.omega_e_rad_s));
+        // equal encounter frequencies (repeated wave frequencies) once
+        grid.dedup_by(|a, b| a.omega_e_rad_s <= b.omega_e_rad_s);
+        if let Some(r) = grid.first() {
+            let tau = self.u * r.omega_e_rad_s / self.g;
+            if tau < 0.25 {
+                let n_out = grid.iter().filter(|r| self.u * r.omega_e_rad_s / self.g < 0.25).count();
+                db.warnings.push(format!(
+                    "at-speed radiation grid: {n_out} frequencies from omega_e = {:.4} rad/s \
+                     (tau = {tau:.3}) lie below tau = 1/4, outside the validity of the 2.5-D \
+                     method; they serve the low-frequency limit of the fluid-memory fit only",
+                    r.omega_e_rad_s
+                ));
+            }
+        }
+        db.radiation_at_speed = grid;
         Ok(db)
     }
 }

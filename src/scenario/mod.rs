@@ -590,7 +590,7 @@ impl Scenario {
             MethodSource::CommandLine => "`--method 2.5d`",
         };
         let interaction_given = file.hydro.as_ref().is_some_and(|h| h.interaction.is_some());
-        let unused = " (hydro.interaction unused: the 2.5-D march contains the interaction)";
+        let unused = "; hydro.interaction unused: the 2.5-D march contains the interaction";
         let (method, reason) = match spec {
             MethodSpec::Strip => (HydroMethod::Strip, None),
             MethodSpec::Auto => {

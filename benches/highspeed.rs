@@ -4,9 +4,13 @@
 //!
 //! - `delft372_fn045_60f`: DELFT 372 catamaran (`scenarios/hulls/delft372.json`) at Fn 0.45,
 //!   head seas, 60 wave frequencies (λ/L 0.3-6, i.e. 60 encounter frequencies; 159 march
-//!   steps, the slower of the two validation speeds);
+//!   steps, the slower of the two validation speeds), with the at-speed radiation grid of
+//!   the fluid-memory fit (48 tail frequencies, the default `radiation_frequencies`);
 //! - `wpc_sea_state5_rcs`: the WPC model of `scenarios/wpc_sea_state5_rcs.json` at its speed
-//!   (3.7 m/s) and its 48 wave frequencies (as the strip build uses them).
+//!   (3.7 m/s) and its 48 wave frequencies (as the strip build uses them), tables only;
+//! - `wpc_sea_state5_rcs_as_run`: the same scenario's database exactly as `ridecontrol run`
+//!   builds it (`LoadedScenario::build_database`: `hydro.method` "auto" resolves to 2.5-D,
+//!   with the at-speed grid).
 //!
 //! `cargo bench --bench highspeed`.
 
@@ -65,7 +69,10 @@ fn bench(c: &mut Criterion) {
     g.bench_function("delft372_fn045_60f", |b| {
         b.iter(|| {
             let s = HighSpeedSolver::new(&input, &HighSpeedSettings::default()).unwrap();
-            black_box(s.database("DELFT 372", 87.07, 53.245, &omegas).unwrap())
+            black_box(
+                s.database_for_fit("DELFT 372", 87.07, 53.245, &omegas, 48)
+                    .unwrap(),
+            )
         })
     });
 
@@ -88,6 +95,17 @@ fn bench(c: &mut Criterion) {
                     .unwrap(),
             )
         })
+    });
+    let loaded = ridecontrol::scenario::load::LoadedScenario::from_path(
+        format!("{}/wpc_sea_state5_rcs.json", dir()).as_ref(),
+    )
+    .unwrap();
+    assert_eq!(
+        loaded.scenario.method,
+        ridecontrol::hydro::HydroMethod::HighSpeed
+    );
+    g.bench_function("wpc_sea_state5_rcs_as_run", |b| {
+        b.iter(|| black_box(loaded.build_database().unwrap()))
     });
     g.finish();
 }

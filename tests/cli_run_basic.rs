@@ -231,7 +231,12 @@ fn model_export_has_named_matrices_and_refuses_to_overwrite() {
 /// `run`) refuse it with exit code 1, naming the eigenvalue and its likely cause.
 #[test]
 fn unstable_fluid_memory_plant_is_refused_with_its_eigenvalues() {
-    let (dir, _) = setup(|s| s["hydro"]["interaction"] = true.into());
+    // coupled twin sections are a strip-theory setting: pinned to strip theory ("auto" would
+    // pick 2.5-D at this speed)
+    let (dir, _) = setup(|s| {
+        s["hydro"]["interaction"] = true.into();
+        s["hydro"]["method"] = "strip".into();
+    });
     for args in [
         &["model", "small.json", "--export", "m.json"][..],
         &["run", "small.json", "--no-log"][..],

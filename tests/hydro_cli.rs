@@ -324,7 +324,20 @@ fn database_warnings_print_one_line_per_kind() {
     let v = run(d.path(), &["rao", w3, "--verbose"]);
     assert!(warning_lines(&v).len() > lines.len());
 
-    let main = root.join("scenarios/wpc_sea_state5_rcs.json");
+    // the main scenario pinned to strip theory (whose warnings these are: "auto" sends it to
+    // 2.5-D), its hull file made absolute
+    let mut sc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("scenarios/wpc_sea_state5_rcs.json")).unwrap(),
+    )
+    .unwrap();
+    sc["hydro"]["method"] = "strip".into();
+    sc["vessel"]["hull_file"] = root
+        .join("scenarios/hulls/wpc_model.json")
+        .to_str()
+        .unwrap()
+        .into();
+    let main = d.path().join("main_strip.json");
+    std::fs::write(&main, serde_json::to_string(&sc).unwrap()).unwrap();
     let main = main.to_str().unwrap();
     let o = run(d.path(), &["run", main, "--duration-s", "2", "--no-log"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));

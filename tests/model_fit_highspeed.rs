@@ -34,7 +34,12 @@ fn path(rel: &str) -> std::path::PathBuf {
 fn database(rel: &str) -> (HydroDatabase, HydroDatabase) {
     let loaded = LoadedScenario::from_path(&path(rel)).unwrap();
     let db = loaded.build_database().unwrap();
-    assert_eq!(db.method.as_deref(), Some("2.5d"), "{rel}: {:?}", db.method_reason);
+    assert_eq!(
+        db.method.as_deref(),
+        Some("2.5d"),
+        "{rel}: {:?}",
+        db.method_reason
+    );
     let strip = loaded
         .with_method(ridecontrol::scenario::MethodSpec::Strip)
         .unwrap()
@@ -92,7 +97,11 @@ fn steady_state(plant: &Plant, db: &HydroDatabase, i: usize) -> [Complex64; 2] {
 }
 
 fn stable(plant: &Plant) -> f64 {
-    plant.poles().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max)
+    plant
+        .poles()
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The constant-coefficient plant frozen at every encounter frequency of `db`: the
@@ -202,7 +211,12 @@ fn check_fluid_memory(label: &str, db: &HydroDatabase, td_max: f64) -> Plant {
         at.kernel_passivity_bound
     );
     for k in &rep.kernels {
-        println!("  {:<6} R²(A) {:.6} R²(B) {:.6}", &k.name[..3], k.r2_a, k.r2_b);
+        println!(
+            "  {:<6} R²(A) {:.6} R²(B) {:.6}",
+            &k.name[..3],
+            k.r2_a,
+            k.r2_b
+        );
     }
     assert!(stable(&plant) < 0.0, "{label}: unstable fluid-memory plant");
     assert!(at.static_stiffness_positive_definite);
@@ -238,7 +252,10 @@ fn check_fluid_memory(label: &str, db: &HydroDatabase, td_max: f64) -> Plant {
                     worst_td[2].max(e_raw),
                     worst_td[3].max(p_raw),
                 ];
-                assert!(e_own <= 0.005 && p_own <= 1.0, "{label} ω_e {we}: vs own FRF");
+                assert!(
+                    e_own <= 0.005 && p_own <= 1.0,
+                    "{label} ω_e {we}: vs own FRF"
+                );
                 assert!(
                     e_raw <= 0.02 && p_raw <= 3.0,
                     "{label} ω_e {we:.3}: {} steady state {} vs database RAO {} ({:.2} %, {p_raw:.2}°)",
@@ -270,8 +287,14 @@ fn check_fluid_memory(label: &str, db: &HydroDatabase, td_max: f64) -> Plant {
 fn check_grid(db: &HydroDatabase) {
     let g = &db.radiation_at_speed;
     assert!(db.radiation.is_empty() && g.len() >= 8);
-    assert!(g.windows(2).all(|w| w[1].omega_e_rad_s > w[0].omega_e_rad_s));
-    let lo = db.omega_e_rad_s.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(g
+        .windows(2)
+        .all(|w| w[1].omega_e_rad_s > w[0].omega_e_rad_s));
+    let lo = db
+        .omega_e_rad_s
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
     let hi = db.omega_e_rad_s.iter().copied().fold(0.0, f64::max);
     assert!(g[0].omega_e_rad_s <= 0.11 * lo && g[g.len() - 1].omega_e_rad_s >= 3.9 * hi);
     for i in 0..db.len() {
@@ -286,7 +309,8 @@ fn check_grid(db: &HydroDatabase) {
 }
 
 #[test]
-fn wpc_main_scenario_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_plants_fail_at_low_omega_e() {
+fn wpc_main_scenario_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_plants_fail_at_low_omega_e(
+) {
     let (db, strip) = database("scenarios/wpc_sea_state5_rcs.json");
     check_grid(&db);
     check_fluid_memory("WPC 3.7 m/s", &db, 25.0);
@@ -294,7 +318,8 @@ fn wpc_main_scenario_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_pl
 }
 
 #[test]
-fn delft372_fn045_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_plants_fail_at_low_omega_e() {
+fn delft372_fn045_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_plants_fail_at_low_omega_e(
+) {
     let (db, strip) = database("tests/data/scenarios/delft372_fn045.json");
     check_grid(&db);
     check_fluid_memory("DELFT 372 Fn 0.45", &db, 25.0);

@@ -229,7 +229,11 @@ fn print_points(sets: &[(String, Vec<RaoPoint>)], format: Format, several: bool)
             let m = if several { "method," } else { "" };
             println!("{m}wavelength_over_length,omega_rad_s,omega_e_rad_s,heave_rao_m_per_m,heave_phase_deg,pitch_rao_per_k,pitch_phase_bow_up_deg");
             for (name, pts) in sets {
-                let m = if several { format!("{name},") } else { String::new() };
+                let m = if several {
+                    format!("{name},")
+                } else {
+                    String::new()
+                };
                 for p in pts {
                     println!(
                         "{m}{},{},{},{},{},{},{}",
@@ -386,9 +390,7 @@ fn plot_svg(sets: &[(String, Vec<RaoPoint>)], axis: Axis, title: &str) -> Result
                     .map_err(|e| anyhow!("plot: {e}"))?
             }
             .label(format!("{tag}pitch |eta5|/(k zeta_a) [-]"))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 8, y)], cp.stroke_width(2))
-            });
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], cp.stroke_width(2)));
         }
         chart
             .configure_series_labels()

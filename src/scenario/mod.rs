@@ -249,8 +249,8 @@ impl From<bool> for InteractionSpec {
     }
 }
 
-pub use crate::hydro::HydroSettings;
 use crate::hydro::highspeed::HighSpeedSettings;
+pub use crate::hydro::HydroSettings;
 use crate::hydro::{HydroMethod, MethodCriterion, FORCED_MIN_FROUDE, HEAD_SEAS_TOLERANCE_DEG};
 
 /// The `hydro.method` setting (and `--method` of the CLI): a provider, or the criterion.
@@ -563,7 +563,11 @@ impl Scenario {
             method_reason: None,
             highspeed,
         };
-        let spec = file.hydro.as_ref().and_then(|h| h.method).unwrap_or_default();
+        let spec = file
+            .hydro
+            .as_ref()
+            .and_then(|h| h.method)
+            .unwrap_or_default();
         sc.set_method(file, spec, MethodSource::File).map_err(SC)?;
         Ok(sc)
     }
@@ -591,98 +595,95 @@ impl Scenario {
         };
         let interaction_given = file.hydro.as_ref().is_some_and(|h| h.interaction.is_some());
         let unused = "; hydro.interaction unused: the 2.5-D march contains the interaction";
-        let (method, reason) = match spec {
-            MethodSpec::Strip => (HydroMethod::Strip, None),
-            MethodSpec::Auto => {
-                let (m, mut r) = crit.auto();
-                if m == HydroMethod::HighSpeed && interaction_given {
-                    r.push_str(unused);
+        let (method, reason) =
+            match spec {
+                MethodSpec::Strip => (HydroMethod::Strip, None),
+                MethodSpec::Auto => {
+                    let (m, mut r) = crit.auto();
+                    if m == HydroMethod::HighSpeed && interaction_given {
+                        r.push_str(unused);
+                    }
+                    (m, Some(r))
                 }
-                (m, Some(r))
-            }
-            MethodSpec::HighSpeed => {
-                if !crit.head_seas() {
-                    return Err(InvalidInput::new(
-                        "heading_deg",
-                        file.heading_deg,
-                        format!(
-                            "180 (head seas, within {HEAD_SEAS_TOLERANCE_DEG} deg) with \
+                MethodSpec::HighSpeed => {
+                    if !crit.head_seas() {
+                        return Err(InvalidInput::new(
+                            "heading_deg",
+                            file.heading_deg,
+                            format!(
+                                "180 (head seas, within {HEAD_SEAS_TOLERANCE_DEG} deg) with \
                              {method_field}: the 2.5-D solver supports head seas only (here \
                              {:.1} deg off); use \"strip\" or \"auto\"",
-                            crit.heading_offset_deg
-                        ),
-                    ));
-                }
-                if !crit.bow_ok() {
-                    let (field, value) = match file.hull_file() {
-                        Some(p) => (
-                            "vessel.hull_file",
-                            format!("\"{p}\" (hull \"{}\")", self.vessel.hull.name),
-                        ),
-                        None => ("vessel.hull", format!("hull \"{}\"", self.vessel.hull.name)),
-                    };
-                    return Err(InvalidInput::new(
-                        field,
-                        value,
-                        format!(
-                            "a hull whose bow section area is at most {:.0} % of the largest \
+                                crit.heading_offset_deg
+                            ),
+                        ));
+                    }
+                    if !crit.bow_ok() {
+                        let (field, value) = match file.hull_file() {
+                            Some(p) => (
+                                "vessel.hull_file",
+                                format!("\"{p}\" (hull \"{}\")", self.vessel.hull.name),
+                            ),
+                            None => ("vessel.hull", format!("hull \"{}\"", self.vessel.hull.name)),
+                        };
+                        return Err(InvalidInput::new(
+                            field,
+                            value,
+                            format!(
+                                "a hull whose bow section area is at most {:.0} % of the largest \
                              with {method_field} (here {:.1} %): the 2.5-D march starts from \
                              calm water ahead of the bow; give the stem profile so the sections \
                              vanish at the forward end, or use \"strip\" or \"auto\"",
-                            100.0 * crate::hydro::highspeed::MAX_BOW_AREA_RATIO,
-                            100.0 * crit.bow_area_ratio
-                        ),
-                    ));
-                }
-                if crit.froude < FORCED_MIN_FROUDE {
-                    let sp = &file.speed;
-                    let (field, value) = if let Some(f) = sp.froude {
-                        ("speed.froude", f)
-                    } else if let Some(u) = sp.speed_mps {
-                        ("speed.speed_mps", u)
-                    } else {
-                        ("speed.speed_kn", sp.speed_kn.unwrap_or(0.0))
-                    };
-                    return Err(InvalidInput::new(
-                        field,
-                        value,
-                        format!(
-                            "a speed giving Fn >= {FORCED_MIN_FROUDE} with {method_field} \
+                                100.0 * crate::hydro::highspeed::MAX_BOW_AREA_RATIO,
+                                100.0 * crit.bow_area_ratio
+                            ),
+                        ));
+                    }
+                    if crit.froude < FORCED_MIN_FROUDE {
+                        let sp = &file.speed;
+                        let (field, value) = if let Some(f) = sp.froude {
+                            ("speed.froude", f)
+                        } else if let Some(u) = sp.speed_mps {
+                            ("speed.speed_mps", u)
+                        } else {
+                            ("speed.speed_kn", sp.speed_kn.unwrap_or(0.0))
+                        };
+                        return Err(InvalidInput::new(
+                            field,
+                            value,
+                            format!(
+                                "a speed giving Fn >= {FORCED_MIN_FROUDE} with {method_field} \
                              (here Fn {:.3}): below it the waves run ahead of the ship over \
                              the whole encounter band, which the 2.5-D march (no upstream \
                              influence) cannot represent; use \"strip\" or \"auto\"",
-                            crit.froude
-                        ),
-                    ));
-                }
-                if interaction_given {
-                    match source {
-                        MethodSource::File => {
-                            return Err(InvalidInput::new(
+                                crit.froude
+                            ),
+                        ));
+                    }
+                    if interaction_given {
+                        match source {
+                            MethodSource::File => return Err(InvalidInput::new(
                                 "hydro.interaction",
                                 "given",
                                 "absent with `hydro.method` = \"2.5d\": `hydro.interaction` is \
                                  a strip-theory setting (the 2.5-D march contains the \
                                  interaction: one demihull's waves reach the other only \
                                  downstream)",
-                            ))
-                        }
-                        MethodSource::CommandLine => {
-                            (
-                            HydroMethod::HighSpeed,
-                            Some(
-                                "--method 2.5d; hydro.interaction unused: the 2.5-D march \
+                            )),
+                            MethodSource::CommandLine => (
+                                HydroMethod::HighSpeed,
+                                Some(
+                                    "--method 2.5d; hydro.interaction unused: the 2.5-D march \
                                  contains the interaction"
-                                    .to_string(),
+                                        .to_string(),
+                                ),
                             ),
-                        )
                         }
+                    } else {
+                        (HydroMethod::HighSpeed, None)
                     }
-                } else {
-                    (HydroMethod::HighSpeed, None)
                 }
-            }
-        };
+            };
         self.method = method;
         self.method_reason = reason;
         Ok(())

@@ -179,7 +179,7 @@ pub use crossplane::Symmetry;
 pub use error::HighSpeedError;
 pub use forces::{diffraction_force, froude_krylov_force, radiation_coefficients, restoring};
 pub use solver::{
-    bow_area_ratio,
-    HighSpeedInput, HighSpeedSettings, HighSpeedSolver, Restoring, SectionalRadiation,
-    WaveExcitation, AT_SPEED_HIGH, AT_SPEED_LOW, MAX_BOW_AREA_RATIO, STABILITY_MARGIN,
+    bow_area_ratio, HighSpeedInput, HighSpeedSettings, HighSpeedSolver, Restoring,
+    SectionalRadiation, WaveExcitation, AT_SPEED_HIGH, AT_SPEED_LOW, MAX_BOW_AREA_RATIO,
+    STABILITY_MARGIN,
 };

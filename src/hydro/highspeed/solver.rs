@@ -751,7 +751,11 @@ impl HighSpeedSolver {
             let n_high = tail_frequencies - n_low;
             let mut t = crate::hydro::radiation_grid(AT_SPEED_LOW * lo, lo, n_low + 1);
             t.pop();
-            t.extend(crate::hydro::radiation_grid(hi, AT_SPEED_HIGH * hi, n_high + 1).into_iter().skip(1));
+            t.extend(
+                crate::hydro::radiation_grid(hi, AT_SPEED_HIGH * hi, n_high + 1)
+                    .into_iter()
+                    .skip(1),
+            );
             t
         };
         let mut forcings: Vec<Forcing> = we
@@ -833,7 +837,8 @@ impl HighSpeedSolver {
             warnings,
             warning_summary: vec![],
         };
-        let mut grid: Vec<crate::hydro::SpeedRadiation> = Vec::with_capacity(if tails.is_empty() { 0 } else { nr });
+        let mut grid: Vec<crate::hydro::SpeedRadiation> =
+            Vec::with_capacity(if tails.is_empty() { 0 } else { nr });
         for (j, &w) in we.iter().chain(tails.iter()).enumerate() {
             let c = radiation_coefficients(&x, &cols[2 * j], &cols[2 * j + 1], self.u, w, self.rho);
             if j < n {
@@ -849,7 +854,10 @@ impl HighSpeedSolver {
         if let Some(r) = grid.first() {
             let tau = self.u * r.omega_e_rad_s / self.g;
             if tau < 0.25 {
-                let n_out = grid.iter().filter(|r| self.u * r.omega_e_rad_s / self.g < 0.25).count();
+                let n_out = grid
+                    .iter()
+                    .filter(|r| self.u * r.omega_e_rad_s / self.g < 0.25)
+                    .count();
                 db.warnings.push(format!(
                     "at-speed radiation grid: {n_out} frequencies from omega_e = {:.4} rad/s \
                      (tau = {tau:.3}) lie below tau = 1/4, outside the validity of the 2.5-D \

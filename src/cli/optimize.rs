@@ -419,7 +419,7 @@ pub fn run(args: OptimizeArgs) -> CmdResult {
         })
         .collect();
     println!("  Pareto ranges: {}", ranges.join(", "));
-    let b = binding_counts(&result.archive, &idx, cons.len());
+    let b = binding_counts(&result.archive, idx, cons.len());
     println!(
         "  angle constraints (commanded beyond the limits > {:.2} % of the time): {} of {} designs of the search rejected by them (T-foil {}, tab {}); {} designs saturate within the tolerance; on the Pareto set {} of {} saturate (T-foil {}, tab {}), {} at the tolerance (g > -0.2)",
         100.0 * problem.evaluator().limits().saturation_tolerance,

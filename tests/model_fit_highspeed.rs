@@ -329,7 +329,12 @@ fn delft372_fn045_2_5d_fluid_memory_plant_matches_the_database_raos_frozen_plant
 /// The stable speed range of the WPC plant (fluid memory on 2.5-D coefficients, the main
 /// scenario's resolution, forced "2.5d"), 2 to 8 m/s, boundaries bisected to 0.05 m/s:
 /// `cargo test --release --test model_fit_highspeed -- --ignored --nocapture
-/// wpc_stable_speed_range_on_2_5d`.
+/// wpc_stable_speed_range_on_2_5d` (about 25 s). Measured: stable at every speed from 2.0 to
+/// 7.5 m/s (max Re λ −0.3 to −1.8 1/s, net static pitch stiffness k55 falling from 8660 to
+/// 7286 N m/rad, 10-46 states); at 8.0 m/s no fit reaches R² 0.99 (K35: R²(B) 0.947), which
+/// is a fit failure, not an instability. The strip-theory plant of the same hull diverges
+/// statically above about 4.5 m/s (tests/model_fit_wpc.rs): the 2.5-D data settle at low
+/// frequency (−ω_e²A → G), where the 2-D strip added mass keeps growing like ln(1/ω).
 #[test]
 #[ignore]
 fn wpc_stable_speed_range_on_2_5d_coefficients() {

@@ -29,6 +29,10 @@ pub const AUTO_MIN_FROUDE: f64 = 0.4;
 /// Lowest Froude number a forced `"2.5d"` accepts.
 pub const FORCED_MIN_FROUDE: f64 = 0.2;
 
+/// Rounding allowed at the Froude thresholds (a scenario giving `"froude": 0.4` meets the
+/// 0.4 of the criterion after the round trip through the speed).
+pub const FROUDE_ROUNDING: f64 = 1e-9;
+
 /// A resolved hydrodynamic provider.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum HydroMethod {
@@ -98,7 +102,7 @@ impl MethodCriterion {
                 ),
             );
         }
-        if self.froude < AUTO_MIN_FROUDE {
+        if self.froude < AUTO_MIN_FROUDE - FROUDE_ROUNDING {
             return (
                 HydroMethod::Strip,
                 format!(

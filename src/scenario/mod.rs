@@ -639,7 +639,7 @@ impl Scenario {
                             ),
                         ));
                     }
-                    if crit.froude < FORCED_MIN_FROUDE {
+                    if crit.froude < FORCED_MIN_FROUDE - crate::hydro::method::FROUDE_ROUNDING {
                         let sp = &file.speed;
                         let (field, value) = if let Some(f) = sp.froude {
                             ("speed.froude", f)

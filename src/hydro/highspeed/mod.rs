@@ -144,6 +144,10 @@
 //!
 //! ## Validity (for an `"auto"` method choice)
 //!
+//! The scenario's `hydro.method` = `"auto"` applies a conservative subset of this
+//! ([`crate::hydro::method`]): head seas, Fn ≥ 0.4 and a bow the march can start from; a
+//! forced `"2.5d"` is refused below Fn 0.2.
+//!
 //! Use 2.5-D for slender hulls with a fine bow at Fn ≥ 0.4 and τ = Uω_e/g ≥ 1 over the
 //! frequencies that matter (the heave-pitch resonances; on DELFT 372 τ ≈ 2-2.6), strip
 //! theory with 2 × demihull sections at Fn ≤ 0.3, and blend A, B, F linearly in Fn between

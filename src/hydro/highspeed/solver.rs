@@ -742,7 +742,7 @@ impl HighSpeedSolver {
         check_range("mass_kg", mass_kg, 0.0, f64::MAX, true)?;
         check_range("i55_kg_m2", i55_kg_m2, 0.0, f64::MAX, true)?;
         let we: Vec<f64> = omega_rad_s.iter().map(|&w| self.encounter(w)).collect();
-        let tails: Vec<f64> = if tail_frequencies == 0 {
+        let tails: Vec<f64> = if tail_frequencies == 0 || we.is_empty() {
             Vec::new()
         } else {
             let lo = we.iter().copied().fold(f64::INFINITY, f64::min);

@@ -3,8 +3,8 @@
 //! (their Fig. 9-10), as a table, JSON or CSV, with an SVG figure.
 //!
 //! The scenario gives the vessel, speed and water, and the hydrodynamic database: the file
-//! named by `design.database_file`, else built from the hull by strip theory (as `optimize`,
-//! `tune` and `compare` do). The design is `design.selected` if present, else the `actuators`
+//! named by `design.database_file`, else built from the hull by the provider of
+//! `hydro.method` (as `optimize`, `tune` and `compare` do). The design is `design.selected` if present, else the `actuators`
 //! section (l_T, total areas = `demihulls` × `area_per_foil_m2`, aspect ratios, tab position,
 //! one surface per demihull) with the rate gains of the `controller`'s PID loops on
 //! `pitch_rate` and `heave_velocity` (P part), else the Fig. 10 reference layout (l_T 1 m,

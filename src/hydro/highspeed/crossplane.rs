@@ -88,7 +88,9 @@ impl FsGrid {
         } else {
             (0.0, half_beam)
         };
-        let n_band = (((band_hi - band_lo) / h0).ceil() as usize).max(1);
+        // the band is usually a whole number of panels (2 half-beams over B/30): round-off
+        // in band_hi − band_lo must not add a panel, or the result would jump with it
+        let n_band = (((band_hi - band_lo) / h0 * (1.0 - 1e-9)).ceil() as usize).max(1);
         let h = (band_hi - band_lo) / n_band as f64;
         if centre > 0.0 {
             // gap: graded from the band towards the centreplane
@@ -624,6 +626,33 @@ impl StationSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The band the waterline occupies is two half-beams over panels of B/30: exactly 30
+    /// panels whatever the round-off of the band's ends (31 for some beams and centres
+    /// before, which moved the 2.5-D coefficients of a hull by up to 2 % in B33 and 7 % in
+    /// F3 under a 1e-9 change of scale).
+    #[test]
+    fn waterline_band_has_a_whole_number_of_panels_despite_round_off() {
+        for (centre, half_beam) in [
+            (0.35, 0.12),
+            (0.455, 0.08736135),
+            (10.0333, 1.92643),
+            (0.0, 0.15),
+        ] {
+            for s in [1.0, 1.0 + 1e-9, 3.0, 22.05128205128205] {
+                let (c, hb) = (centre * s, half_beam * s);
+                let grid = FsGrid::new(c, hb, 2.0 * hb / 30.0, 1.08, 0.0, c + 20.0 * hb, false);
+                let lo = if c > 0.0 { c - hb } else { 0.0 };
+                let inside = grid
+                    .nodes
+                    .iter()
+                    .filter(|&&y| y >= lo - 1e-9 * hb && y <= c + hb + 1e-9 * hb)
+                    .count();
+                let want = if c > 0.0 { 31 } else { 16 };
+                assert_eq!(inside, want, "centre {c}, half beam {hb}");
+            }
+        }
+    }
 
     /// A closed circle in unbounded fluid (no images, no free surface): the heave potential
     /// of `(πI − D) φ = −S V`, `V = N_z`, gives the added mass `ρ∮φ N_z dl = +ρπr²` (the

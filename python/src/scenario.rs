@@ -7,8 +7,8 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use ridecontrol::hydro::{
-    build_database_at, default_rao_omegas, omega_from_encounter, omega_from_wavelength_ratio, raos,
-    FrankSections, HydroDatabase,
+    database_at, default_rao_omegas, omega_from_encounter, omega_from_wavelength_ratio, raos,
+    HydroDatabase,
 };
 use ridecontrol::log::LogFile;
 use ridecontrol::log::McapLogger;
@@ -269,12 +269,11 @@ fn rao<'py>(
         };
         let loaded = scn.loaded.clone();
         detached(py, move || {
-            let db = build_database_at(
-                &loaded.scenario.hydro_input(),
-                &FrankSections::default(),
-                &omegas,
-            )
-            .map_err(|e| Error::Run(format!("RAOs of `{}`: {e}", loaded.origin)))?;
+            // as `ridecontrol rao`: the scenario's method, no zero-speed radiation grid
+            let mut input = loaded.scenario.hydro_input();
+            input.settings.radiation_frequencies = 0;
+            let db = database_at(&input, &omegas)
+                .map_err(|e| Error::Run(format!("RAOs of `{}`: {e}", loaded.origin)))?;
             Ok((raos(&db), db.warnings))
         })
     })?;

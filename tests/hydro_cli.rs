@@ -324,13 +324,16 @@ fn database_warnings_print_one_line_per_kind() {
     let v = run(d.path(), &["rao", w3, "--verbose"]);
     assert!(warning_lines(&v).len() > lines.len());
 
-    // the main scenario pinned to strip theory (whose warnings these are: "auto" sends it to
+    // the main scenario pinned to strip theory (whose warnings these are: the scenario uses
     // 2.5-D), its hull file made absolute
     let mut sc: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(root.join("scenarios/wpc_sea_state5_rcs.json")).unwrap(),
     )
     .unwrap();
+    // (on demihull sections, as "auto" picks them for strip theory at this speed: the coupled
+    // sections' gap resonances make the fluid-memory plant unstable)
     sc["hydro"]["method"] = "strip".into();
+    sc["hydro"]["interaction"] = "auto".into();
     sc["vessel"]["hull_file"] = root
         .join("scenarios/hulls/wpc_model.json")
         .to_str()

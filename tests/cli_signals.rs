@@ -128,6 +128,25 @@ fn check_interrupted_log(path: &Path, signal: &str) -> f64 {
     t
 }
 
+/// A copy of the bundled scenario `name` in `dir` as `file`, changed by `edit`, its hull file
+/// made absolute.
+fn bundled_copy(
+    dir: &Path,
+    name: &str,
+    file: &str,
+    edit: impl FnOnce(&mut serde_json::Value),
+) -> PathBuf {
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(scenarios.join(name)).unwrap()).unwrap();
+    edit(&mut v);
+    let hull = v["vessel"]["hull_file"].as_str().unwrap().to_string();
+    v["vessel"]["hull_file"] = scenarios.join(hull).to_string_lossy().into_owned().into();
+    let s = dir.join(file);
+    std::fs::write(&s, v.to_string()).unwrap();
+    s
+}
+
 #[test]
 fn run_interrupted_by_sigint_and_sigterm_keeps_a_finished_log() {
     for (sig, code) in [("INT", 130), ("TERM", 143)] {
@@ -162,23 +181,9 @@ fn run_without_log_stops_on_sigint_and_a_killed_runs_part_file_is_removed() {
     let d = tempfile::tempdir().unwrap();
     // The main scenario at a tenth of its step, so that the run (8·10⁷ steps, tens of
     // seconds) is still under way when the signal comes.
-    let mut v: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/wpc_sea_state5_rcs.json"),
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    v["simulation"]["dt_s"] = 0.001.into();
-    let hull = v["vessel"]["hull_file"].as_str().unwrap().to_string();
-    v["vessel"]["hull_file"] = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(hull)
-        .to_string_lossy()
-        .into_owned()
-        .into();
-    let s = d.path().join("fine_step.json");
-    std::fs::write(&s, v.to_string()).unwrap();
+    let s = bundled_copy(d.path(), "wpc_sea_state5_rcs.json", "fine_step.json", |v| {
+        v["simulation"]["dt_s"] = 0.001.into();
+    });
     let mut c = bin();
     c.args([
         "run",
@@ -302,23 +307,9 @@ fn optimize_interrupted_writes_its_checkpoint_and_resumes_to_the_same_front() {
 fn tune_interrupted_during_its_logged_run_keeps_that_log() {
     let d = tempfile::tempdir().unwrap();
     // The paper's irregular case with its run sections, a long simulation.
-    let mut v: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_case_irregular.json"),
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    v["simulation"]["duration_s"] = 80000.0.into();
-    let hull = v["vessel"]["hull_file"].as_str().unwrap().to_string();
-    v["vessel"]["hull_file"] = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(hull)
-        .to_string_lossy()
-        .into_owned()
-        .into();
-    let s = d.path().join("case.json");
-    std::fs::write(&s, v.to_string()).unwrap();
+    let s = bundled_copy(d.path(), "paper_case_irregular.json", "case.json", |v| {
+        v["simulation"]["duration_s"] = 80000.0.into();
+    });
     let out = d.path().join("tuned.json");
     let mut c = bin();
     c.args(["tune", s.to_str().unwrap(), "--budget", "12", "--out"])

@@ -63,6 +63,31 @@ pub struct Coefficients {
     pub b55: f64,
 }
 
+impl Coefficients {
+    /// The coefficients of the complex radiation forces `f_jk` (force in mode j per unit
+    /// displacement of mode k, harmonic factor e^{+iωt}) at frequency `omega`:
+    /// `f_jk = ω² A_jk − iω B_jk`, i.e. `A_jk = Re f_jk / ω²`, `B_jk = −Im f_jk / ω`.
+    pub fn from_forces(
+        f33: Complex64,
+        f35: Complex64,
+        f53: Complex64,
+        f55: Complex64,
+        omega: f64,
+    ) -> Self {
+        let w2 = omega * omega;
+        Coefficients {
+            a33: f33.re / w2,
+            b33: -f33.im / omega,
+            a35: f35.re / w2,
+            b35: -f35.im / omega,
+            a53: f53.re / w2,
+            b53: -f53.im / omega,
+            a55: f55.re / w2,
+            b55: -f55.im / omega,
+        }
+    }
+}
+
 /// Trapezoidal weights for stations at `x` (increasing).
 pub fn trapezoid_weights(x: &[f64]) -> Vec<f64> {
     let n = x.len();
@@ -175,17 +200,7 @@ pub fn stf_operator(
     let zero = Complex64::new(0.0, 0.0);
     let (f33, f53) = operator_force(x, w, a, b, u, omega, one, zero);
     let (f35, f55) = operator_force(x, w, a, b, u, omega, zero, one);
-    let w2 = omega * omega;
-    Coefficients {
-        a33: f33.re / w2,
-        b33: -f33.im / omega,
-        a35: f35.re / w2,
-        b35: -f35.im / omega,
-        a53: f53.re / w2,
-        b53: -f53.im / omega,
-        a55: f55.re / w2,
-        b55: -f55.im / omega,
-    }
+    Coefficients::from_forces(f33, f35, f53, f55, omega)
 }
 
 /// Wave excitation `(F3, F5)` per unit wave amplitude from sectional forces that include the

@@ -68,17 +68,7 @@ pub fn radiation_coefficients(
     let f35 = heave(i5, e5);
     let f53 = pitch(i3, ix3, e3);
     let f55 = pitch(i5, ix5, e5);
-    let w2 = omega * omega;
-    Coefficients {
-        a33: f33.re / w2,
-        b33: -f33.im / omega,
-        a35: f35.re / w2,
-        b35: -f35.im / omega,
-        a53: f53.re / w2,
-        b53: -f53.im / omega,
-        a55: f55.re / w2,
-        b55: -f55.im / omega,
-    }
+    Coefficients::from_forces(f33, f35, f53, f55, omega)
 }
 
 /// Diffraction force `(F₃, F₅)` per unit wave amplitude from the body integrals

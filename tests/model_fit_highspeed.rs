@@ -16,15 +16,15 @@
 //!   (the fixed-step simulation at period/200 gets expensive above; the frequency response
 //!   covers the rest).
 
-use num_complex::Complex64;
+mod common;
+
+use common::{phase_deg, steady_state};
 use ridecontrol::hydro::HydroDatabase;
 use ridecontrol::model::{
     constant_coefficient, database_rao, fluid_memory_targeted, stable_speed_range, FitOptions,
     FrozenFrequency, Plant, PlantKind, OUT_HEAVE, OUT_PITCH, PLANT_R2_TARGET,
 };
 use ridecontrol::scenario::load::LoadedScenario;
-use ridecontrol::sim::{Sample, SimConfig, Simulation, VecObserver, WaveComponent};
-use std::f64::consts::PI;
 
 fn path(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
@@ -47,53 +47,6 @@ fn database(rel: &str) -> (HydroDatabase, HydroDatabase) {
         .unwrap();
     assert_eq!(strip.method.as_deref(), Some("strip"));
     (db, strip)
-}
-
-/// Complex amplitude Y of y ≈ c0 + Re{Y e^{iωt}} by least squares on the samples given.
-fn harmonic(t: &[f64], y: &[f64], w: f64) -> Complex64 {
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
-    let mut r = nalgebra::Vector3::<f64>::zeros();
-    for (&ti, &yi) in t.iter().zip(y) {
-        let v = nalgebra::Vector3::new(1.0, (w * ti).cos(), (w * ti).sin());
-        m += v * v.transpose();
-        r += v * yi;
-    }
-    let c = m.lu().solve(&r).expect("regular normal equations");
-    Complex64::new(c[1], -c[2])
-}
-
-fn phase_deg(a: Complex64, b: Complex64) -> f64 {
-    (a / b).arg().abs().to_degrees()
-}
-
-fn steady_state(plant: &Plant, db: &HydroDatabase, i: usize) -> [Complex64; 2] {
-    let we = db.omega_e_rad_s[i];
-    let period = 2.0 * PI / we.abs();
-    let wave = WaveComponent {
-        omega_e_rad_s: we,
-        f3_n: db.f3[i],
-        f5_nm: db.f5[i],
-        phase_rad: 0.0,
-    };
-    let cfg = SimConfig {
-        dt_s: (period / 200.0).min(0.01),
-        duration_s: 45.0 * period,
-        ramp_s: 5.0 * period,
-        ..SimConfig::default()
-    };
-    let mut sim = Simulation::new(plant.clone(), &[wave], cfg).unwrap();
-    let mut obs = VecObserver::default();
-    sim.run(&mut obs).unwrap();
-    let t_end = obs.samples.last().unwrap().t_s;
-    let tail: Vec<&Sample> = obs
-        .samples
-        .iter()
-        .filter(|s| s.t_s >= t_end - 10.0 * period)
-        .collect();
-    let t: Vec<f64> = tail.iter().map(|s| s.t_s).collect();
-    let heave: Vec<f64> = tail.iter().map(|s| s.heave_m).collect();
-    let pitch: Vec<f64> = tail.iter().map(|s| s.pitch_rad).collect();
-    [harmonic(&t, &heave, we), harmonic(&t, &pitch, we)]
 }
 
 fn stable(plant: &Plant) -> f64 {

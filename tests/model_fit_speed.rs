@@ -5,6 +5,9 @@
 //! §7.3 and §7.5), the same with the limits identified, the database layout (old files load,
 //! new fields round-trip), static divergence reporting and the stable speed range.
 
+mod common;
+
+use common::{phase_deg, regular_wave_response};
 use num_complex::Complex64;
 use ridecontrol::hydro::{HydroDatabase, SpeedRadiation, CONVENTIONS, DATABASE_FORMAT_VERSION};
 use ridecontrol::model::fit::dense_grid;
@@ -14,7 +17,6 @@ use ridecontrol::model::{
     stable_speed_range, FitOptions, FitReport, MeasurePoint, ModelError, Plant, PlantKind,
     OUT_HEAVE, OUT_PITCH,
 };
-use ridecontrol::sim::{Sample, SimConfig, Simulation, VecObserver, WaveComponent};
 use std::f64::consts::PI;
 
 fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -247,23 +249,6 @@ fn points() -> Vec<MeasurePoint> {
     ]
 }
 
-/// Complex amplitude Y of y ≈ c0 + Re{Y e^{iωt}} by least squares on the samples given.
-fn harmonic(t: &[f64], y: &[f64], w: f64) -> Complex64 {
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
-    let mut r = nalgebra::Vector3::<f64>::zeros();
-    for (&ti, &yi) in t.iter().zip(y) {
-        let v = nalgebra::Vector3::new(1.0, (w * ti).cos(), (w * ti).sin());
-        m += v * v.transpose();
-        r += v * yi;
-    }
-    let c = m.lu().solve(&r).expect("regular normal equations");
-    Complex64::new(c[1], -c[2])
-}
-
-fn phase_deg(a: Complex64, b: Complex64) -> f64 {
-    (a / b).arg().abs().to_degrees()
-}
-
 /// Worst relative deviation of the plant's heave and pitch RAOs from the database's 2×2
 /// impedance over every wave frequency of `db`.
 fn worst_rao_error(plant: &Plant, db: &HydroDatabase) -> f64 {
@@ -295,32 +280,15 @@ fn steady_state_check(plant: &Plant, db: &HydroDatabase, label: &str) -> f64 {
     for i in 0..db.len() {
         let we = db.omega_e_rad_s[i];
         let period = 2.0 * PI / we.abs();
-        let wave = WaveComponent {
-            omega_e_rad_s: we,
-            f3_n: db.f3[i],
-            f5_nm: db.f5[i],
-            phase_rad: 0.0,
-        };
         let ramp = 5.0 * period;
-        let cfg = SimConfig {
-            dt_s: 0.02,
-            duration_s: (45.0 * period).max(ramp + 30.0 / decay + 10.0 * period),
-            ramp_s: ramp,
-            ..SimConfig::default()
-        };
-        let mut sim = Simulation::new(plant.clone(), &[wave], cfg).unwrap();
-        let mut obs = VecObserver::default();
-        sim.run(&mut obs).unwrap();
-        let t_end = obs.samples.last().unwrap().t_s;
-        let tail: Vec<&Sample> = obs
-            .samples
-            .iter()
-            .filter(|s| s.t_s >= t_end - 10.0 * period)
-            .collect();
-        let t: Vec<f64> = tail.iter().map(|s| s.t_s).collect();
-        let heave: Vec<f64> = tail.iter().map(|s| s.heave_m).collect();
-        let pitch: Vec<f64> = tail.iter().map(|s| s.pitch_rad).collect();
-        let got = [harmonic(&t, &heave, we), harmonic(&t, &pitch, we)];
+        let got = regular_wave_response(
+            plant,
+            db,
+            i,
+            0.02,
+            (45.0 * period).max(ramp + 30.0 / decay + 10.0 * period),
+            ramp,
+        );
         let fr = plant.wave_response(we, db.f3[i], db.f5[i]).unwrap();
         let own = [fr[OUT_HEAVE], fr[OUT_PITCH]];
         let raw = database_rao(db, i).unwrap();

@@ -8,7 +8,9 @@
 //! `"auto"`, which at the paper's speeds solves 2 × demihull because the gap standing wave is
 //! not realised within the passage time L/U (src/hydro/interaction.rs).
 
-use num_complex::Complex64;
+mod common;
+
+use common::{phase_deg, steady_state};
 use ridecontrol::hull::HullFile;
 use ridecontrol::hydro::{build_database, FrankSections, HydroDatabase};
 use ridecontrol::model::{
@@ -17,8 +19,6 @@ use ridecontrol::model::{
 };
 use ridecontrol::model::{OUT_HEAVE, OUT_PITCH};
 use ridecontrol::scenario::{Scenario, ScenarioFile};
-use ridecontrol::sim::{Sample, SimConfig, Simulation, VecObserver, WaveComponent};
-use std::f64::consts::PI;
 
 fn wpc_hull() -> HullFile {
     let p = format!(
@@ -51,56 +51,6 @@ fn wpc_database(froude: f64, heading_deg: f64, hydro_extra: &str) -> HydroDataba
         hydro_extra,
     );
     build_database(&sc.hydro_input(), &FrankSections::default()).unwrap()
-}
-
-/// Complex amplitude Y of y ≈ c0 + Re{Y e^{iωt}} by least squares on the samples given.
-fn harmonic(t: &[f64], y: &[f64], w: f64) -> Complex64 {
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
-    let mut r = nalgebra::Vector3::<f64>::zeros();
-    for (&ti, &yi) in t.iter().zip(y) {
-        let v = nalgebra::Vector3::new(1.0, (w * ti).cos(), (w * ti).sin());
-        m += v * v.transpose();
-        r += v * yi;
-    }
-    let c = m.lu().solve(&r).expect("regular normal equations");
-    Complex64::new(c[1], -c[2])
-}
-
-fn phase_deg(a: Complex64, b: Complex64) -> f64 {
-    (a / b).arg().abs().to_degrees()
-}
-
-/// Steady-state heave and pitch of `plant` in the regular wave of database index `i`:
-/// ramp over 5 periods, run 45 periods, fit amplitude and phase on the last 10
-/// (timedomain.md §7.5).
-fn steady_state(plant: &Plant, db: &HydroDatabase, i: usize) -> [Complex64; 2] {
-    let we = db.omega_e_rad_s[i];
-    let period = 2.0 * PI / we.abs();
-    let wave = WaveComponent {
-        omega_e_rad_s: we,
-        f3_n: db.f3[i],
-        f5_nm: db.f5[i],
-        phase_rad: 0.0,
-    };
-    let cfg = SimConfig {
-        dt_s: (period / 200.0).min(0.01),
-        duration_s: 45.0 * period,
-        ramp_s: 5.0 * period,
-        ..SimConfig::default()
-    };
-    let mut sim = Simulation::new(plant.clone(), &[wave], cfg).unwrap();
-    let mut obs = VecObserver::default();
-    sim.run(&mut obs).unwrap();
-    let t_end = obs.samples.last().unwrap().t_s;
-    let tail: Vec<&Sample> = obs
-        .samples
-        .iter()
-        .filter(|s| s.t_s >= t_end - 10.0 * period)
-        .collect();
-    let t: Vec<f64> = tail.iter().map(|s| s.t_s).collect();
-    let heave: Vec<f64> = tail.iter().map(|s| s.heave_m).collect();
-    let pitch: Vec<f64> = tail.iter().map(|s| s.pitch_rad).collect();
-    [harmonic(&t, &heave, we), harmonic(&t, &pitch, we)]
 }
 
 fn print_report(rep: &FitReport) {

@@ -2,6 +2,9 @@
 //! 8; determinism): regular-wave steady state, free decay with energy bookkeeping, irregular
 //! RMS against the discrete spectral sum.
 
+mod common;
+
+use common::{phase_deg, regular_wave_response};
 use num_complex::Complex64;
 use ridecontrol::hydro::HydroDatabase;
 use ridecontrol::model::stf::stf_coefficients;
@@ -29,19 +32,6 @@ fn points() -> Vec<MeasurePoint> {
         MeasurePoint::new("cg", 0.0),
         MeasurePoint::new("stern", -17.0),
     ]
-}
-
-/// Complex amplitude Y of y ≈ c0 + Re{Y e^{iωt}} by least squares on the samples given.
-fn harmonic(t: &[f64], y: &[f64], w: f64) -> Complex64 {
-    let mut m = nalgebra::Matrix3::<f64>::zeros();
-    let mut r = nalgebra::Vector3::<f64>::zeros();
-    for (&ti, &yi) in t.iter().zip(y) {
-        let v = nalgebra::Vector3::new(1.0, (w * ti).cos(), (w * ti).sin());
-        m += v * v.transpose();
-        r += v * yi;
-    }
-    let c = m.lu().solve(&r).expect("regular normal equations");
-    Complex64::new(c[1], -c[2])
 }
 
 fn slowest_decay_rate(plant: &Plant) -> f64 {
@@ -78,10 +68,6 @@ fn natural_frequency(hull: &SyntheticHull, u: f64, heave: bool) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn phase_deg(a: Complex64, b: Complex64) -> f64 {
-    (a / b).arg().abs().to_degrees()
-}
-
 fn regular_wave_check(db: &HydroDatabase, hull: &SyntheticHull, label: &str) {
     // Finding: R² ≥ 0.99 leaves ~2 % RAO errors at the top of the band (see model_fit.rs);
     // the 2 % raw-RAO target needs the fit at R² ≥ 0.999.
@@ -99,33 +85,9 @@ fn regular_wave_check(db: &HydroDatabase, hull: &SyntheticHull, label: &str) {
     for i in 0..db.len() {
         let we = db.omega_e_rad_s[i];
         let period = 2.0 * PI / we.abs();
-        let wave = WaveComponent {
-            omega_e_rad_s: we,
-            f3_n: db.f3[i],
-            f5_nm: db.f5[i],
-            phase_rad: 0.0,
-        };
         let ramp = 5.0 * period;
         let duration = (45.0 * period).max(ramp + 30.0 / decay + 10.0 * period);
-        let cfg = SimConfig {
-            dt_s: dt,
-            duration_s: duration,
-            ramp_s: ramp,
-            ..SimConfig::default()
-        };
-        let mut sim = Simulation::new(plant.clone(), &[wave], cfg).unwrap();
-        let mut obs = VecObserver::default();
-        sim.run(&mut obs).unwrap();
-        let t_end = obs.samples.last().unwrap().t_s;
-        let tail: Vec<&Sample> = obs
-            .samples
-            .iter()
-            .filter(|s| s.t_s >= t_end - 10.0 * period)
-            .collect();
-        let t: Vec<f64> = tail.iter().map(|s| s.t_s).collect();
-        let heave: Vec<f64> = tail.iter().map(|s| s.heave_m).collect();
-        let pitch: Vec<f64> = tail.iter().map(|s| s.pitch_rad).collect();
-        let got = [harmonic(&t, &heave, we), harmonic(&t, &pitch, we)];
+        let got = regular_wave_response(&plant, db, i, dt, duration, ramp);
         // Against the plant's own frequency response: the integrator only.
         let fr = plant.wave_response(we, db.f3[i], db.f5[i]).unwrap();
         let own = [fr[OUT_HEAVE], fr[OUT_PITCH]];
